@@ -21,6 +21,7 @@
 //    (sequential, analytic). The analytic solids through the Tracer must agree with spot() to
 //    rounding: a cross-check of both. --csv FILE writes the mesh rows.
 #include <snell/core/error.hpp>
+#include <snell/core/lens_analysis.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/core/trace.hpp>
 #include <snell/geometry/lens_file.hpp>
@@ -319,8 +320,11 @@ MeshRow trace_spot(const snell::Scene& scene, const std::vector<snell::SourceRay
 void meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) {
   const double wl = file.wavelength_um;
   const double z_image = snell::paraxial(file.lens, wl).z_image;
-  const auto pupil = snell::hexapolar(rings);
-  const snell::SpotFigures seq = snell::spot(file.lens, wl, 0, file.entrance_pupil_diameter, pupil, z_image);
+  const auto pupil = snell::with_unit_weights(snell::hexapolar(rings));
+  // On axis the beam's rays are lines parallel to z: the same wherever the entrance pupil lies.
+  const snell::Beam axial(file.lens, wl, snell::Field::angle(0), file.entrance_pupil_diameter,
+                          {.stop_surface = file.stop_surface});
+  const snell::SpotFigures seq = snell::spot(file.lens, axial, pupil, z_image);
 
   const std::vector<snell::SceneObject> parts = snell::lens_solids(file);  // one per element
   snell::Scene base;

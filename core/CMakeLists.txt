@@ -12,7 +12,8 @@ snell_add_library(core
     src/intersect.cpp
     src/bvh.cpp
     src/sequential.cpp
-    src/lens_analysis.cpp        # through focus, fans, chromatic shift, OPD
+    src/beam.cpp                 # how a field's rays enter a lens; ray aiming
+    src/lens_analysis.cpp        # spot, through focus, fans, chromatic shift, OPD
     src/solid.cpp                # analytic solids in closed form
     src/scene.cpp                # sources
     src/trace.cpp                # the non-sequential tracer

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -18,34 +17,27 @@ namespace {
 
 constexpr int kLayoutRays = 11;  // per field, across the entrance pupil
 
-std::string field_label(double deg) {
+std::string field_label(const Field& field) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "field %g deg", deg);
+  if (field.kind == Field::Kind::angle) std::snprintf(buf, sizeof buf, "field %g deg", field.value);
+  else std::snprintf(buf, sizeof buf, "object height %g mm", field.value);
   return buf;
 }
 
-// The spot of one field as spot() traces it (hexapolar pupil on z = 0, onto the paraxial image
-// plane), each point relative to the chief ray's; the circle is the RMS radius about the chief
-// ray. A lost chief ray: about the centroid instead (the label says so).
-SpotField spot_points(const LensFile& file, double field, const std::vector<std::pair<double, double>>& pupil,
-                      double z_image, const SpotFigures& figures) {
-  const double a = field * std::numbers::pi / 180, r = file.entrance_pupil_diameter / 2;
+// The spot of one field as spot() traces it (the beam's rays through the pupil points, onto its
+// paraxial image plane), each point relative to the chief ray's; the circle is the RMS radius about
+// the chief ray. A lost chief ray: about the centroid instead (the label says so).
+SpotField spot_points(const LensFile& file, const Beam& beam, const std::vector<PupilPoint>& pupil,
+                      const SpotFigures& figures) {
   std::vector<Vec3d> origins, directions;
-  for (const auto& [px, py] : pupil) {
-    origins.push_back({px * r, py * r, 0});
-    directions.push_back({0, std::sin(a), std::cos(a)});
-  }
+  for (const PupilPoint& p : pupil)
+    if (const auto l = beam.ray(p.x, p.y)) origins.push_back(l->origin), directions.push_back(l->direction);
   std::vector<RealRay> rays;
-  trace_real_rays(file.lens, file.wavelength_um, origins, directions, z_image, rays);
-  SpotField f{field_label(field), {}, figures.rms_chief};
-  std::optional<Vec3d> chief;
-  for (std::size_t i = 0; i < rays.size(); ++i)
-    if (pupil[i].first == 0 && pupil[i].second == 0 && rays[i].fate == RayFate::arrived) chief = rays[i].point;
-  double cx = 0, cy = 0;
-  if (chief) {
-    cx = chief->x, cy = chief->y;
-  } else {
-    cy = figures.centroid_y;  // spot() reports no centroid x: by symmetry 0 for a y-z field
+  trace_real_rays(file.lens, beam.wavelength_um(), origins, directions, beam.z_image(), rays);
+  SpotField f{field_label(beam.field()), {}, figures.rms_chief};
+  double cx = figures.chief_x, cy = figures.chief_y;
+  if (!std::isfinite(cx) || !std::isfinite(cy)) {
+    cx = figures.centroid_x, cy = figures.centroid_y;
     f.rms = figures.rms_centroid;
     f.label += " (about the centroid)";
   }
@@ -54,31 +46,37 @@ SpotField spot_points(const LensFile& file, double field, const std::vector<std:
   return f;
 }
 
-// The lens as solids, a collimated fan of kLayoutRays rays per field across the entrance pupil
-// (in the y-z plane, on the plane of the paraxial entrance pupil, z_pupil, so that the fans pass
-// the stop as the wavefront's beams do), traced by the non-sequential tracer on the refracted path
-// only. Rays that the sequential trace vignettes (or loses otherwise) are left out, as spot() leaves
-// them out: the solids have no barrel, so they would glance off an element's edge. Each ray is cut
-// at the paraxial image plane; the optical axis and the image plane are drawn as lines.
-void write_layout(const LensFile& file, double z_image, double z_pupil, const std::string& png) {
+// The lens as solids, a fan of kLayoutRays rays per field across the pupil (in the y-z plane, the
+// beam's own rays: through the paraxial entrance pupil, or aimed), traced by the non-sequential
+// tracer on the refracted path only. Rays that the sequential trace vignettes (or loses otherwise)
+// are left out, as spot() leaves them out: the solids have no barrel, so they would glance off an
+// element's edge. Each ray starts before every element (or at a finite object nearer than that)
+// and is cut at the paraxial image plane; the optical axis and the image plane are drawn as lines.
+void write_layout(const LensFile& file, const std::vector<Beam>& beams, const std::string& png) {
   Scene scene;
   scene.ambient = file.lens.object_medium;
   scene.objects = lens_solids(file);
   const double epd = file.entrance_pupil_diameter;
+  const double z_image = beams.front().z_image();
+  double z_pupil = beams.front().paraxial().pupils.z_entrance;
+  if (!std::isfinite(z_pupil)) z_pupil = 0;
   // Start every ray in the object medium before every element (a front surface's sag is < epd).
-  const double z_start = std::min(z_pupil, 0.0) - std::max(0.15 * std::abs(z_image), epd);
+  double z_start = std::min(z_pupil, 0.0) - std::max(0.15 * std::abs(z_image), epd);
+  if (std::isfinite(file.lens.object_distance)) z_start = std::max(z_start, -file.lens.object_distance);
   std::vector<SourceRay> rays;
-  double h = epd / 2;  // half the image plane's line: the semi-diameters and the chief rays' heights
+  double h = epd / 2;  // half the image plane's line: the semi-diameters and the rays' heights
   for (const SequentialSurface& s : file.lens.surfaces) h = std::max(h, s.semi_diameter);
-  for (const double field : file.field_angles_deg) {
-    const double a = field * std::numbers::pi / 180;
-    const Vec3d d{0, std::sin(a), std::cos(a)};
-    h = std::max(h, epd / 2 + std::abs((z_image - z_pupil) * std::tan(a)));
+  for (const Beam& beam : beams) {
     for (int i = 0; i < kLayoutRays; ++i) {
       const double py = (2.0 * i - (kLayoutRays - 1)) / (kLayoutRays - 1);
-      const Vec3d on_pupil{0, py * epd / 2, z_pupil};
-      if (trace_real_ray(file.lens, file.wavelength_um, on_pupil, d, z_image).fate != RayFate::arrived) continue;
-      rays.push_back({on_pupil + d * ((z_start - z_pupil) / d.z), d, file.wavelength_um, 1});
+      const auto l = beam.ray(0, py);
+      if (!l) continue;
+      const RealRay r = trace_real_ray(file.lens, beam.wavelength_um(), l->origin, l->direction, z_image);
+      if (r.fate != RayFate::arrived) continue;
+      h = std::max(h, std::abs(r.point.y));
+      const Vec3d start = l->origin + l->direction * ((z_start - l->origin.z) / l->direction.z);
+      h = std::max(h, std::abs(start.y));
+      rays.push_back({start, l->direction, beam.wavelength_um(), 1});
     }
   }
   const Tracer tracer(scene);
@@ -111,19 +109,18 @@ void write_layout(const LensFile& file, double z_image, double z_pupil, const st
 
 bool layout_rendering_available() { return offscreen_rendering_available(); }
 
-std::string write_lens_pictures(const LensFile& file, double z_image, double z_entrance_pupil,
-                                const std::vector<std::pair<double, double>>& pupil,
+std::string write_lens_pictures(const LensFile& file, const std::vector<Beam>& beams,
+                                const std::vector<PupilPoint>& pupil,
                                 const std::vector<SpotFigures>& figures, const std::string& spot_png,
                                 const std::string& layout_png) {
   try {
     if (!spot_png.empty()) {
       std::vector<SpotField> spots;
-      for (std::size_t k = 0; k < file.field_angles_deg.size() && k < figures.size(); ++k)
-        spots.push_back(spot_points(file, file.field_angles_deg[k], pupil, z_image, figures[k]));
+      for (std::size_t k = 0; k < beams.size() && k < figures.size(); ++k)
+        spots.push_back(spot_points(file, beams[k], pupil, figures[k]));
       write_spot_diagram_png(spots, spot_png);
     }
-    if (!layout_png.empty())  // a telecentric entrance pupil (at infinity): launch through z = 0
-      write_layout(file, z_image, std::isfinite(z_entrance_pupil) ? z_entrance_pupil : 0.0, layout_png);
+    if (!layout_png.empty() && !beams.empty()) write_layout(file, beams, layout_png);
   } catch (const InvalidInput& e) {  // an unwritable file, a lens the solids cannot model
     return e.what();
   } catch (const std::runtime_error& e) {  // no display after all

@@ -1,7 +1,7 @@
 #pragma once
 // apps/snell/lens_pictures.hpp — the pictures of `snell lens` (--spot, --layout): the viz side of
 // the command, kept apart from cmd_lens.cpp's figures and tables.
-#include <snell/core/sequential.hpp>
+#include <snell/core/lens_analysis.hpp>
 #include <snell/geometry/lens_file.hpp>
 
 #include <string>
@@ -14,11 +14,10 @@ namespace snell::cli {
 bool layout_rendering_available();
 
 /// Writes the spot diagram to spot_png and the layout to layout_png (each skipped when empty).
-/// pupil: the hexapolar points spot() traced, figures: spot()'s figures per field (in the file's
-/// order), z_image: the paraxial image plane, z_entrance_pupil: where the layout's fans are
-/// centred (inf: on z = 0). Returns an empty string, or what went wrong.
-std::string write_lens_pictures(const LensFile& file, double z_image, double z_entrance_pupil,
-                                const std::vector<std::pair<double, double>>& pupil,
+/// beams: the primary wavelength's beam of every field, in the file's order; pupil: the points
+/// spot() traced; figures: spot()'s figures per field. Returns an empty string, or what went wrong.
+std::string write_lens_pictures(const LensFile& file, const std::vector<Beam>& beams,
+                                const std::vector<PupilPoint>& pupil,
                                 const std::vector<SpotFigures>& figures, const std::string& spot_png,
                                 const std::string& layout_png);
 

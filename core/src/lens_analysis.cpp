@@ -1,4 +1,5 @@
-// Lens analyses on top of the sequential model (lens_analysis.hpp; docs/LENSES.md, "Analyses").
+// Lens analyses on top of the sequential model and its beams (lens_analysis.hpp; docs/LENSES.md,
+// "Analyses").
 #include <snell/core/error.hpp>
 #include <snell/core/lens_analysis.hpp>
 
@@ -14,22 +15,15 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Vec3d beam_direction(double field_deg) {
-  const double a = field_deg * std::numbers::pi / 180;
-  return {0, std::sin(a), std::cos(a)};  // as spot() launches it
-}
-
-/// Where the beam's ray through pupil point (px, py)·epd/2 of the plane z = z_pupil starts: the same
-/// line moved to its crossing with surface 1's vertex plane z = 0 (one launch plane for every
-/// pupil position, so that optical paths are measured from the same plane).
-Vec3d launch_point(double px, double py, double epd, double z_pupil, const Vec3d& dir) {
-  const Vec3d on_pupil{px * epd / 2, py * epd / 2, z_pupil};
-  if (z_pupil == 0) return on_pupil;
-  return on_pupil + (-z_pupil / dir.z) * dir;
+/// What a ray that cannot be aimed (Beam::ray gave nullopt) counts as: lost before surface 1.
+RealRay not_aimed() {
+  RealRay r;
+  r.fate = RayFate::missed_surface;
+  return r;
 }
 
 /// A ray's final line (a point on it and its unit direction, after the last surface) and the
-/// optical path to that point from the launch point, Σ n·t over its segments (t signed).
+/// optical path to that point from the beam's reference wavefront (LaunchedRay::path).
 struct PathRay {
   RayFate fate = RayFate::arrived;
   Vec3d point;      ///< on the last surface (absolute z)
@@ -37,31 +31,57 @@ struct PathRay {
   double optical_path = 0;
 };
 
-/// A ray's final line and optical path (trace_real_ray, whose image plane is not needed here).
-PathRay trace_path(const SequentialLens& lens, double wavelength_um, const Vec3d& origin,
-                   const Vec3d& direction) {
-  const RealRay r = trace_real_ray(lens, wavelength_um, origin, direction, 0);
-  return {r.fate, r.last_surface_point, r.direction, r.optical_path};
+PathRay trace_path(const SequentialLens& lens, const Beam& beam, double n_object, double px,
+                   double py) {
+  const std::optional<LaunchedRay> launch = beam.ray(px, py);
+  if (!launch) return {RayFate::missed_surface, {}, {}, 0};  // cannot be aimed: lost
+  const RealRay r = trace_real_ray(lens, beam.wavelength_um(), launch->origin, launch->direction, 0);
+  return {r.fate, r.last_surface_point, r.direction, n_object * launch->path + r.optical_path};
 }
 
-/// The rays of a beam as lines on a reference plane: intercept (x, y) and slopes (dx/dz, dy/dz).
+/// The rays of a beam (or several) as lines on a reference plane: intercept (x, y) and slopes
+/// (dx/dz, dy/dz), weight pupil × beam.
 struct Line {
   double x, y, a, b, w;
 };
-std::vector<Line> beam_lines(const SequentialLens& lens, double wavelength_um, double field_deg,
-                             double epd, const std::vector<PupilPoint>& pupil, double z_ref,
-                             double z_pupil) {
-  const Vec3d dir = beam_direction(field_deg);
+
+/// Every beam's rays in one batched trace each, to the plane z_ref: trace_real_rays's results, in
+/// pupil order, beam after beam; rays that cannot be aimed are `missed_surface`.
+std::vector<RealRay> trace_beam(const SequentialLens& lens, const Beam& beam,
+                                const std::vector<PupilPoint>& pupil, double z_ref) {
+  std::vector<Vec3d> origins, directions;
+  std::vector<std::size_t> launched;  // pupil index of each traced ray
+  origins.reserve(pupil.size()), directions.reserve(pupil.size()), launched.reserve(pupil.size());
+  for (std::size_t i = 0; i < pupil.size(); ++i) {
+    const std::optional<LaunchedRay> l = beam.ray(pupil[i].x, pupil[i].y);
+    if (!l) continue;
+    origins.push_back(l->origin), directions.push_back(l->direction), launched.push_back(i);
+  }
+  std::vector<RealRay> traced;
+  trace_real_rays(lens, beam.wavelength_um(), origins, directions, z_ref, traced);
+  std::vector<RealRay> out(pupil.size(), not_aimed());
+  for (std::size_t k = 0; k < launched.size(); ++k) out[launched[k]] = traced[k];
+  return out;
+}
+
+std::vector<Line> beam_lines(const SequentialLens& lens, std::span<const Beam> beams,
+                             const std::vector<PupilPoint>& pupil, double z_ref) {
   std::vector<Line> lines;
-  lines.reserve(pupil.size());
-  for (const PupilPoint& pp : pupil) {
-    const RealRay ray =
-        trace_real_ray(lens, wavelength_um, launch_point(pp.x, pp.y, epd, z_pupil, dir), dir, z_ref);
-    if (ray.fate != RayFate::arrived) continue;
-    lines.push_back({ray.point.x, ray.point.y, ray.direction.x / ray.direction.z,
-                     ray.direction.y / ray.direction.z, pp.weight});
+  lines.reserve(pupil.size() * beams.size());
+  for (const Beam& beam : beams) {
+    const std::vector<RealRay> rays = trace_beam(lens, beam, pupil, z_ref);
+    for (std::size_t i = 0; i < pupil.size(); ++i) {
+      const RealRay& ray = rays[i];
+      if (ray.fate != RayFate::arrived) continue;
+      lines.push_back({ray.point.x, ray.point.y, ray.direction.x / ray.direction.z,
+                       ray.direction.y / ray.direction.z, pupil[i].weight * beam.weight()});
+    }
   }
   return lines;
+}
+
+void require_beams(std::span<const Beam> beams, const char* who) {
+  if (beams.empty()) throw InvalidInput(std::string(who) + ": no beams (the first is the primary)");
 }
 
 /// Weighted RMS radius about the centroid of the lines' intercepts on the plane z_ref + s.
@@ -84,13 +104,70 @@ double rms_about_centroid(const std::vector<Line>& lines, double s) {
 
 }  // namespace
 
-std::vector<FocusSample> through_focus(const SequentialLens& lens, double wavelength_um,
-                                       double field_deg, double epd,
+SpotFigures spot(const SequentialLens& lens, std::span<const Beam> beams,
+                 const std::vector<PupilPoint>& pupil, double z_plane) {
+  require_beams(beams, "spot");
+  struct Arrival {
+    Vec3d point;
+    double weight;
+  };
+  std::vector<Arrival> hits;
+  SpotFigures f;
+  bool chief_found = false, centre_sampled = false;
+  Vec3d chief;
+  for (std::size_t b = 0; b < beams.size(); ++b) {
+    const std::vector<RealRay> rays = trace_beam(lens, beams[b], pupil, z_plane);
+    for (std::size_t i = 0; i < pupil.size(); ++i) {
+      const PupilPoint& pp = pupil[i];
+      const bool centre = b == 0 && pp.x == 0 && pp.y == 0;
+      centre_sampled = centre_sampled || centre;
+      if (rays[i].fate != RayFate::arrived) continue;
+      hits.push_back({rays[i].point, pp.weight * beams[b].weight()});
+      if (centre) chief = rays[i].point, chief_found = true;
+    }
+  }
+  if (!centre_sampled) {
+    const std::optional<LaunchedRay> l = beams[0].ray(0, 0);
+    const RealRay ray = l ? trace_real_ray(lens, beams[0].wavelength_um(), l->origin, l->direction, z_plane)
+                          : not_aimed();
+    if (ray.fate == RayFate::arrived) chief = ray.point, chief_found = true;
+  }
+  f.rays = static_cast<int>(hits.size());
+  double total = 0;
+  for (const Arrival& h : hits) total += h.weight;
+  f.chief_x = chief_found ? chief.x : kNaN;
+  f.chief_y = chief_found ? chief.y : kNaN;
+  if (hits.empty() || !(total > 0)) {
+    f.centroid_x = f.centroid_y = f.rms_centroid = f.max_centroid = kNaN;
+    f.rms_chief = f.max_chief = kNaN;
+    return f;
+  }
+  double cx = 0, cy = 0;
+  for (const Arrival& h : hits) cx += h.weight * h.point.x, cy += h.weight * h.point.y;
+  cx /= total, cy /= total;
+  f.centroid_x = cx, f.centroid_y = cy;
+  double s_centroid = 0, s_chief = 0;
+  for (const Arrival& h : hits) {
+    const double dc = std::hypot(h.point.x - cx, h.point.y - cy);
+    const double dh = std::hypot(h.point.x - chief.x, h.point.y - chief.y);
+    s_centroid += h.weight * dc * dc, s_chief += h.weight * dh * dh;
+    if (h.weight > 0) {
+      f.max_centroid = std::max(f.max_centroid, dc);
+      f.max_chief = std::max(f.max_chief, dh);
+    }
+  }
+  f.rms_centroid = std::sqrt(s_centroid / total);
+  f.rms_chief = chief_found ? std::sqrt(s_chief / total) : kNaN;
+  if (!chief_found) f.max_chief = kNaN;
+  return f;
+}
+
+std::vector<FocusSample> through_focus(const SequentialLens& lens, std::span<const Beam> beams,
                                        const std::vector<PupilPoint>& pupil, double z_from,
-                                       double z_to, int steps, double z_pupil) {
+                                       double z_to, int steps) {
+  require_beams(beams, "through_focus");
   if (steps < 1) throw InvalidInput("through_focus: steps = " + std::to_string(steps) + " < 1");
-  const std::vector<Line> lines =
-      beam_lines(lens, wavelength_um, field_deg, epd, pupil, z_from, z_pupil);
+  const std::vector<Line> lines = beam_lines(lens, beams, pupil, z_from);
   std::vector<FocusSample> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int i = 0; i <= steps; ++i) {
@@ -100,11 +177,11 @@ std::vector<FocusSample> through_focus(const SequentialLens& lens, double wavele
   return out;
 }
 
-BestFocus best_focus(const SequentialLens& lens, double wavelength_um, double field_deg,
-                     double epd, const std::vector<PupilPoint>& pupil, double z_pupil) {
-  const double z_ref = paraxial(lens, wavelength_um).z_image;
-  const std::vector<Line> lines =
-      beam_lines(lens, wavelength_um, field_deg, epd, pupil, z_ref, z_pupil);
+BestFocus best_focus(const SequentialLens& lens, std::span<const Beam> beams,
+                     const std::vector<PupilPoint>& pupil) {
+  require_beams(beams, "best_focus");
+  const double z_ref = beams[0].z_image();
+  const std::vector<Line> lines = beam_lines(lens, beams, pupil, z_ref);
   BestFocus b;
   b.z = z_ref;
   b.rays = static_cast<int>(lines.size());
@@ -139,19 +216,21 @@ BestFocus best_focus(const SequentialLens& lens, double wavelength_um, double fi
   return b;
 }
 
-TransverseRayFan transverse_ray_fan(const SequentialLens& lens, double wavelength_um,
-                                    double field_deg, double epd, double z_plane, int n_points, double z_pupil) {
+TransverseRayFan transverse_ray_fan(const SequentialLens& lens, const Beam& beam, double z_plane,
+                                    int n_points) {
   if (n_points < 2)
     throw InvalidInput("transverse_ray_fan: n_points = " + std::to_string(n_points) + " < 2");
-  const Vec3d dir = beam_direction(field_deg);
+  const auto trace = [&](double px, double py) {
+    const std::optional<LaunchedRay> l = beam.ray(px, py);
+    if (!l) return not_aimed();
+    return trace_real_ray(lens, beam.wavelength_um(), l->origin, l->direction, z_plane);
+  };
   TransverseRayFan fan;
-  const RealRay chief =
-      trace_real_ray(lens, wavelength_um, launch_point(0, 0, epd, z_pupil, dir), dir, z_plane);
+  const RealRay chief = trace(0, 0);
   fan.chief_arrived = chief.fate == RayFate::arrived;
   fan.chief = fan.chief_arrived ? chief.point : Vec3d{kNaN, kNaN, kNaN};
   const auto point = [&](double px, double py, double p) {
-    const RealRay ray =
-        trace_real_ray(lens, wavelength_um, launch_point(px, py, epd, z_pupil, dir), dir, z_plane);
+    const RealRay ray = trace(px, py);
     FanPoint f;
     f.pupil = p;
     f.arrived = ray.fate == RayFate::arrived;
@@ -179,28 +258,22 @@ std::vector<ChromaticFocus> chromatic_focal_shift(const SequentialLens& lens,
   return out;
 }
 
-WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_um,
-                                 double field_deg, double epd,
+WavefrontFigures wavefront_error(const SequentialLens& lens, const Beam& beam,
                                  const std::vector<PupilPoint>& pupil,
                                  const WavefrontOptions& options) {
-  const ParaxialSystem sys = paraxial_system(lens, wavelength_um, options.stop_surface, epd);
-  const double z_entrance = sys.pupils.z_entrance, z_exit = sys.pupils.z_exit;
-  if (!std::isfinite(z_entrance))
-    throw InvalidInput("wavefront_error: the entrance pupil is at infinity (telecentric in object "
-                       "space), no launch plane");
+  const ParaxialSystem& sys = beam.paraxial();
+  const double z_exit = sys.pupils.z_exit;
   if (!std::isfinite(z_exit))
     throw InvalidInput("wavefront_error: the exit pupil is at infinity (telecentric in image "
                        "space), the reference sphere would be a plane");
-  const double z_image = options.z_image.value_or(sys.figures.z_image);
-  const double n_object = lens.object_medium.index(wavelength_um);
-  const double n_image = lens.surfaces.back().medium_after.index(wavelength_um);
-  const double wave_mm = wavelength_um * 1e-3;
-  const Vec3d dir = beam_direction(field_deg);
-  const Vec3d launch_chief = launch_point(0, 0, epd, z_entrance, dir);
+  const double z_image = options.z_image.value_or(beam.z_image());
+  const double n_object = lens.object_medium.index(beam.wavelength_um());
+  const double n_image = lens.surfaces.back().medium_after.index(beam.wavelength_um());
+  const double wave_mm = beam.wavelength_um() * 1e-3;
 
   // The chief ray fixes the reference sphere: centre I on the image plane, through E on the
   // exit-pupil plane.
-  const PathRay chief = trace_path(lens, wavelength_um, launch_chief, dir);
+  const PathRay chief = trace_path(lens, beam, n_object, 0, 0);
   if (chief.fate != RayFate::arrived)
     throw InvalidInput("wavefront_error: the chief ray does not reach the image");
   const Vec3d& cd = chief.direction;
@@ -209,10 +282,9 @@ WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_u
   const Vec3d EI = E - I;
   const double radius = norm(EI);
 
-  // Optical path from the plane wavefront through the chief ray's launch point (normal to the beam)
-  // to the ray's intersection with the sphere on E's side; NaN when the line misses the sphere.
-  const auto opl = [&](const PathRay& r, const Vec3d& launch) {
-    double path = n_object * dot(launch - launch_chief, dir) + r.optical_path;
+  // Optical path from the reference wavefront to the ray's intersection with the sphere on E's
+  // side; NaN when the line misses the sphere.
+  const auto opl = [&](const PathRay& r) {
     // |q − I + s d|² = R²: s² + 2 b s + c = 0 with c = |q − I|² − |E − I|² written as
     // (q − E)·(q − I + E − I), which does not cancel when q is near E.
     const Vec3d qI = r.point - I;
@@ -226,9 +298,9 @@ WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_u
       const auto side = [&](double t) { return dot(qI + t * r.direction, EI); };
       if (side(s2) > side(s)) s = s2;
     }
-    return path + n_image * s;
+    return r.optical_path + n_image * s;
   };
-  const double opl_chief = opl(chief, launch_chief);
+  const double opl_chief = opl(chief);
 
   WavefrontFigures w;
   w.reference_centre = I;
@@ -236,11 +308,10 @@ WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_u
   w.samples.reserve(pupil.size());
   double total = 0, mx = 0, my = 0, mw = 0;
   for (const PupilPoint& pp : pupil) {
-    const Vec3d launch = launch_point(pp.x, pp.y, epd, z_entrance, dir);
-    const PathRay r = trace_path(lens, wavelength_um, launch, dir);
+    const PathRay r = trace_path(lens, beam, n_object, pp.x, pp.y);
     OpdSample s{pp, kNaN, false};
     if (r.fate == RayFate::arrived) {
-      const double v = opl(r, launch);
+      const double v = opl(r);
       if (std::isfinite(v)) {
         s.opd_waves = (v - opl_chief) / wave_mm;
         s.arrived = true;
@@ -288,6 +359,13 @@ WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_u
   w.rms_waves = std::sqrt(sum / total);
   w.peak_to_valley_waves = hi >= lo ? hi - lo : 0;
   return w;
+}
+
+std::ostream& operator<<(std::ostream& os, const SpotFigures& s) {
+  return os << "SpotFigures{rays=" << s.rays << ", centroid=(" << s.centroid_x << ", "
+            << s.centroid_y << "), chief=(" << s.chief_x << ", " << s.chief_y
+            << "), rms_centroid=" << s.rms_centroid << ", max_centroid=" << s.max_centroid
+            << ", rms_chief=" << s.rms_chief << ", max_chief=" << s.max_chief << "}";
 }
 
 std::ostream& operator<<(std::ostream& os, const FocusSample& s) {

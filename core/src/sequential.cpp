@@ -206,9 +206,30 @@ ParaxialSystem paraxial_system(const SequentialLens& lens, double wavelength_um,
                        " is not a surface number (1.." + std::to_string(lens.surfaces.size()) + ")");
   if (!(epd > 0) || !std::isfinite(epd))
     throw InvalidInput("paraxial_system: epd " + std::to_string(epd) + " is not positive and finite");
+  if (std::isnan(lens.object_distance))
+    throw InvalidInput("paraxial_system: the object distance is NaN");
   const ParaxialTrace r = paraxial_trace(lens, wavelength_um, stop_surface);
   ParaxialSystem sys;
-  sys.figures = figures_of(r);
+  if (r.u1 != 0) {
+    sys.figures = figures_of(r);
+  } else {  // afocal: no focus, but pupils and the image of a finite object all exist
+    sys.afocal = true;
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+    sys.figures = {inf, inf, inf, inf, -inf, nan, nan, r.petzval};
+  }
+  ConjugateFigures& conj = sys.conjugates;
+  conj.z_object = -lens.object_distance;
+  if (std::isinf(lens.object_distance)) {
+    conj.z_image = sys.figures.z_image;
+    conj.magnification = 0;
+  } else {
+    // The ray from the axial object point with u = 1: (y, nu) = (d, n) at surface 1.
+    const double d = lens.object_distance;
+    const double y_last = r.A * d + r.B * r.n_object, nu_last = r.C * d + r.D * r.n_object;
+    conj.z_image = nu_last == 0 ? std::copysign(std::numeric_limits<double>::infinity(), y_last)
+                                : r.z_last - r.n_image * y_last / nu_last;
+    conj.magnification = r.n_object / nu_last;  // n u / (n' u'), u = 1
+  }
   PupilFigures& p = sys.pupils;
   const double a = r.a_stop, b = r.b_stop, inf = std::numeric_limits<double>::infinity();
   // The chief ray a y + b nu = 0 at the stop: (y, nu) = (−b, a) at surface 1; it crosses the axis
@@ -433,66 +454,6 @@ std::vector<PupilPoint> gaussian_quadrature(int rings, int arms) {
     }
   }
   return points;
-}
-
-SpotFigures spot(const SequentialLens& lens, double wavelength_um, double field_deg, double epd,
-                 const std::vector<std::pair<double, double>>& pupil, double z_plane) {
-  return spot(lens, wavelength_um, field_deg, epd, with_unit_weights(pupil), z_plane, 0);
-}
-
-SpotFigures spot(const SequentialLens& lens, double wavelength_um, double field_deg, double epd,
-                 const std::vector<PupilPoint>& pupil, double z_plane, double z_pupil) {
-  const double a = field_deg * std::numbers::pi / 180;
-  const Vec3d dir{0, std::sin(a), std::cos(a)};
-  struct Arrival {
-    Vec3d point;
-    double weight;
-  };
-  std::vector<Arrival> hits;
-  SpotFigures f;
-  bool chief_found = false, centre_sampled = false;
-  Vec3d chief;
-  // All pupil rays in one batched trace (bit for bit what trace_real_ray gives, faster).
-  std::vector<Vec3d> origins, directions(pupil.size(), dir);
-  origins.reserve(pupil.size());
-  for (const PupilPoint& pp : pupil) origins.push_back({pp.x * epd / 2, pp.y * epd / 2, z_pupil});
-  std::vector<RealRay> rays;
-  trace_real_rays(lens, wavelength_um, origins, directions, z_plane, rays);
-  for (std::size_t i = 0; i < pupil.size(); ++i) {
-    const PupilPoint& pp = pupil[i];
-    const RealRay& ray = rays[i];
-    if (pp.x == 0 && pp.y == 0) centre_sampled = true;
-    if (ray.fate != RayFate::arrived) continue;
-    hits.push_back({ray.point, pp.weight});
-    if (pp.x == 0 && pp.y == 0) chief = ray.point, chief_found = true;
-  }
-  if (!centre_sampled) {
-    const RealRay ray = trace_real_ray(lens, wavelength_um, {0, 0, z_pupil}, dir, z_plane);
-    if (ray.fate == RayFate::arrived) chief = ray.point, chief_found = true;
-  }
-  f.rays = static_cast<int>(hits.size());
-  double total = 0;
-  for (const Arrival& h : hits) total += h.weight;
-  if (hits.empty() || !(total > 0)) return f;
-  double cx = 0, cy = 0;
-  for (const Arrival& h : hits) cx += h.weight * h.point.x, cy += h.weight * h.point.y;
-  cx /= total, cy /= total;
-  f.centroid_y = cy;
-  f.chief_y = chief_found ? chief.y : std::nan("");
-  double s_centroid = 0, s_chief = 0;
-  for (const Arrival& h : hits) {
-    const double dc = std::hypot(h.point.x - cx, h.point.y - cy);
-    const double dh = std::hypot(h.point.x - chief.x, h.point.y - chief.y);
-    s_centroid += h.weight * dc * dc, s_chief += h.weight * dh * dh;
-    if (h.weight > 0) {
-      f.max_centroid = std::max(f.max_centroid, dc);
-      f.max_chief = std::max(f.max_chief, dh);
-    }
-  }
-  f.rms_centroid = std::sqrt(s_centroid / total);
-  f.rms_chief = chief_found ? std::sqrt(s_chief / total) : std::nan("");
-  if (!chief_found) f.max_chief = std::nan("");
-  return f;
 }
 
 }  // namespace snell

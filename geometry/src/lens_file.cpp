@@ -78,15 +78,35 @@ LensFile read_neutral_lens(const std::string& path) {
   if (j.contains("name") && j.at("name").is_string()) file.name = j.at("name").get<std::string>();
   const nlohmann::json& units = field(j, "units", path, "lens");
   if (units != "mm") fail(path, "units " + units.dump() + ": only \"mm\" is read");
+  // The object: {"at_infinity": true}, or (snell's extension) {"distance_mm": d}, the object plane
+  // d before surface 1's vertex.
   const nlohmann::json& object = field(j, "object", path, "lens");
-  if (!(object.contains("at_infinity") && object.at("at_infinity") == true))
-    fail(path, "object: only an object at infinity is read so far");
+  const bool at_infinity = object.is_object() && object.contains("at_infinity") && object.at("at_infinity") == true;
+  if (at_infinity == (object.is_object() && object.contains("distance_mm")))
+    fail(path, "object: give either \"at_infinity\": true or \"distance_mm\" (the object plane's "
+               "distance before surface 1)");
+  if (!at_infinity) {
+    file.lens.object_distance = number(object, "distance_mm", path, "object");
+    if (!std::isfinite(file.lens.object_distance))
+      fail(path, "object.distance_mm is not finite (use \"at_infinity\": true)");
+  }
   file.wavelength_um = number(j, "wavelength_nm", path, "lens") / 1000;
   const nlohmann::json& aperture = field(j, "aperture", path, "lens");
   if (field(aperture, "type", path, "aperture") != "entrance_pupil_diameter")
     fail(path, "aperture.type: only entrance_pupil_diameter is read so far");
   file.entrance_pupil_diameter = number(aperture, "value_mm", path, "aperture");
-  file.field_angles_deg = numbers(field(j, "fields", path, "lens"), "y_deg", path, "fields");
+  // Fields: {"y_deg": [...]} (angles), or (snell's extension) {"y_mm": [...]}, object heights.
+  const nlohmann::json& fields = field(j, "fields", path, "lens");
+  if (!fields.is_object() || fields.contains("y_deg") == fields.contains("y_mm"))
+    fail(path, "fields: give either \"y_deg\" (angles) or \"y_mm\" (object heights)");
+  const bool heights = fields.contains("y_mm");
+  if (fields.contains("type") && fields.at("type") != (heights ? "object_height_mm" : "angle_deg"))
+    fail(path, "fields.type " + fields.at("type").dump() + " does not match " +
+                   (heights ? "y_mm (\"object_height_mm\")" : "y_deg (\"angle_deg\")"));
+  if (heights && at_infinity) fail(path, "fields.y_mm: an object at infinity has field angles (y_deg), not heights");
+  for (double v : numbers(fields, heights ? "y_mm" : "y_deg", path, "fields"))
+    file.fields.push_back(heights ? Field::object_height(v) : Field::angle(v));
+  if (file.fields.empty()) fail(path, "fields: no field");
   file.stop_surface = static_cast<int>(number(j, "stop_surface", path, "lens"));
 
   std::map<std::string, Medium> media{{"AIR", Medium::constant(1.0, "AIR")}};

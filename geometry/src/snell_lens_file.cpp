@@ -220,7 +220,7 @@ SnellLens read(const std::string& path) {
   std::optional<double> epd, fnum;
   int aperture_line = 0, stop_line = 0;
   enum class State { system, table, done } state = State::system;
-  int object_line = 0, image_line = 0;
+  int object_line = 0, image_line = 0, fields_line = 0;
 
   for (std::size_t li = 1; li < lines.size(); ++li) {
     const Line& l = lines[li];
@@ -330,8 +330,17 @@ SnellLens read(const std::string& path) {
       (lower(l.tokens[1]) == "epd" ? epd : fnum) = v;
       aperture_line = l.number;
     } else if (key == "fields") {
-      if (l.tokens.size() < 2) r.fail(l, "fields: needs at least one field angle (degrees)");
-      for (std::size_t i = 1; i < l.tokens.size(); ++i) z.file.field_angles_deg.push_back(r.number(l, l.tokens[i], "fields"));
+      // fields A1 A2 …  (angles, degrees)   or   fields height H1 H2 …  (object heights, mm)
+      const bool heights = l.tokens.size() > 1 && lower(l.tokens[1]) == "height";
+      const std::size_t first = heights ? 2 : 1;
+      if (l.tokens.size() <= first)
+        r.fail(l, heights ? "fields height: needs at least one object height (mm)"
+                          : "fields: needs at least one field angle (degrees), or 'fields height H …' (mm)");
+      for (std::size_t i = first; i < l.tokens.size(); ++i) {
+        const double v = r.number(l, l.tokens[i], heights ? "fields height" : "fields");
+        z.file.fields.push_back(heights ? Field::object_height(v) : Field::angle(v));
+      }
+      fields_line = l.number;
     } else if (key == "glass") {
       Medium m = glass_line(r, l);
       const std::string& name = l.tokens[1];
@@ -340,9 +349,15 @@ SnellLens read(const std::string& path) {
         r.fail(l, "glass: '" + name + "' is reserved (air, vacuum, stop, n=…)");
       if (!glasses.emplace(name, std::move(m)).second) r.fail(l, "glass " + name + " defined twice");
     } else if (key == "object") {
-      if (l.tokens.size() < 2 || lower(l.tokens[1]) != "infinity")
-        r.fail(l, "object: only an object at infinity is read ('object infinity [MEDIUM]')");
-      if (l.tokens.size() > 3) r.fail(l, "object: 'object infinity [MEDIUM]' takes at most one medium");
+      // object infinity [MEDIUM]   or   object DISTANCE [MEDIUM]  (mm from the object plane to surface 1)
+      if (l.tokens.size() < 2)
+        r.fail(l, "object: write 'object infinity [MEDIUM]' or 'object DISTANCE [MEDIUM]' (mm before surface 1)");
+      if (lower(l.tokens[1]) != "infinity") {
+        z.file.lens.object_distance = r.number(l, l.tokens[1], "object distance");
+        if (!std::isfinite(z.file.lens.object_distance))
+          r.fail(l, "object: distance " + l.tokens[1] + " is not finite (write 'object infinity')");
+      }
+      if (l.tokens.size() > 3) r.fail(l, "object: 'object DISTANCE|infinity [MEDIUM]' takes at most one medium");
       if (l.tokens.size() == 3) z.file.lens.object_medium = medium_token(r, l, l.tokens[2], glasses);
       state = State::table, object_line = l.number;
     } else if (key == "image") {
@@ -358,7 +373,11 @@ SnellLens read(const std::string& path) {
   if (state == State::table) r.fail_at(last, "the file ends inside the surface table: no 'image' line");
   if (z.file.lens.surfaces.empty()) r.fail_at(image_line, "image: no surface between 'object' (line " + std::to_string(object_line) + ") and 'image'");
   if (z.wavelengths.empty()) r.fail("no 'wavelengths' line");
-  if (z.file.field_angles_deg.empty()) r.fail("no 'fields' line");
+  if (z.file.fields.empty()) r.fail("no 'fields' line");
+  if (std::isinf(z.file.lens.object_distance))
+    for (const Field& f : z.file.fields)
+      if (f.kind == Field::Kind::object_height)
+        r.fail_at(fields_line, "fields height: an object at infinity has field angles, not heights");
   if (z.file.name.empty()) {
     const auto slash = path.find_last_of('/');
     std::string stem = path.substr(slash == std::string::npos ? 0 : slash + 1);
@@ -498,7 +517,10 @@ std::string format_snell_lens(const SnellLens& z) {
   const LensFile& f = z.file;
   const std::string who = "write_snell_lens: " + f.name + ": ";
   if (f.lens.surfaces.empty()) throw InvalidInput(who + "no surface");
-  if (f.field_angles_deg.empty()) throw InvalidInput(who + "no field angle");
+  if (f.fields.empty()) throw InvalidInput(who + "no field");
+  for (const Field& field : f.fields)
+    if (field.kind != f.fields.front().kind)
+      throw InvalidInput(who + "fields mix angles and object heights (a .lens 'fields' line holds one kind)");
   if (f.stop_surface < 1 || f.stop_surface > static_cast<int>(f.lens.surfaces.size()))
     throw InvalidInput(who + "stop surface " + std::to_string(f.stop_surface) + " is not a surface number");
   std::vector<WeightedWavelength> wavelengths = z.wavelengths;
@@ -550,10 +572,13 @@ std::string format_snell_lens(const SnellLens& z) {
   out += "\n";
   if (z.f_number) out += "aperture    fnum " + finite(*z.f_number, "f-number") + "\n";
   else out += "aperture    epd " + finite(f.entrance_pupil_diameter, "entrance-pupil diameter") + "\n";
-  out += "fields     ";
-  for (double a : f.field_angles_deg) (out += ' ') += finite(a, "field angle");
+  const bool heights = f.fields.front().kind == Field::Kind::object_height;
+  out += heights ? "fields      height" : "fields     ";
+  for (const Field& field : f.fields) (out += ' ') += finite(field.value, heights ? "object height" : "field angle");
   out += "\n" + w.glass_lines();
-  out += "object      infinity" + object + "\n";
+  out += "object      " + (std::isinf(f.lens.object_distance) ? std::string("infinity")
+                                                              : finite(f.lens.object_distance, "object distance")) +
+         object + "\n";
   out += "#     radius                   thickness                medium     semi-diameter            conic  A4 A6 …\n";
   out += table + "image\n";
   return out;

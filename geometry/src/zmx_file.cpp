@@ -237,6 +237,7 @@ ZmxLens read(const std::string& path) {
   std::vector<double> yfln, xfln;
   int xfln_line = 0;
   std::optional<int> n_fields, n_waves;
+  int field_type = 0, field_type_line = 0;  // FTYP: 0 angles, 1 object heights
 
   for (const Line& l : lines) {
     const std::string& key = l.tokens[0];
@@ -322,7 +323,10 @@ ZmxLens read(const std::string& path) {
         r.fail(l, "ENVD: only 20 °C and 1 atm are read (glass indices are not adjusted for temperature or pressure)");
     } else if (key == "FTYP") {
       // FTYP type normalisation n_fields n_wavelengths …
-      if (r.integer(l, 1) != 0) r.fail(l, "FTYP " + l.tokens[1] + ": only field type 0 (angle in degrees) is read");
+      field_type = r.integer(l, 1);
+      if (field_type != 0 && field_type != 1)
+        r.fail(l, "FTYP " + l.tokens[1] + ": only field types 0 (angle in degrees) and 1 (object height) are read");
+      field_type_line = l.number;
       if (l.tokens.size() > 3) n_fields = r.integer(l, 3);
       if (l.tokens.size() > 4) n_waves = r.integer(l, 4);
     } else if (key == "WAVM") {
@@ -360,9 +364,7 @@ ZmxLens read(const std::string& path) {
   const Surface& object = surfaces.front();
   if (object.thickness_line == 0)
     r.fail_at(object.line, "SURF 0 (the object) has no DISZ: write DISZ INFINITY");
-  if (object.thickness)
-    r.fail_at(object.thickness_line, "DISZ " + format_number(*object.thickness) +
-                                         " on SURF 0: only an object at infinity (DISZ INFINITY) is read");
+  if (object.thickness) z.file.lens.object_distance = *object.thickness;  // else INFINITY
   if (object.stop) r.fail_at(object.stop_line, "STOP on the object surface");
   if (surfaces.back().stop) r.fail_at(surfaces.back().stop_line, "STOP on the image surface");
   if (surfaces.back().curvature != 0)
@@ -446,7 +448,10 @@ ZmxLens read(const std::string& path) {
     if (xfln[i] != 0)
       r.fail_at(xfln_line, "XFLN: field " + std::to_string(i + 1) + " has x angle " + format_number(xfln[i]) +
                                ": only fields in the y–z plane are read");
-  z.file.field_angles_deg.assign(yfln.begin(), yfln.begin() + static_cast<std::ptrdiff_t>(fields));
+  if (field_type == 1 && !object.thickness)
+    r.fail_at(field_type_line, "FTYP 1 (object heights) with the object at infinity (DISZ INFINITY on SURF 0)");
+  for (std::size_t i = 0; i < fields; ++i)
+    z.file.fields.push_back(field_type == 1 ? Field::object_height(yfln[i]) : Field::angle(yfln[i]));
 
   // ---- aperture -------------------------------------------------------------------------------------
   if (enpd && fnum)

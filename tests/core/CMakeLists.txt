@@ -15,3 +15,4 @@ if(SNELL_BUILD_GEOMETRY)  # uses geometry's mesh generators
 endif()
 snell_add_test(sequential_test SOURCES sequential_test.cpp LIBS snell::core)
 snell_add_test(lens_analysis_test SOURCES lens_analysis_test.cpp LIBS snell::core)
+snell_add_test(beam_test SOURCES beam_test.cpp LIBS snell::core)

@@ -24,6 +24,11 @@ using snell::Vec3d;
 
 constexpr double kWavelength = 0.5875618;  // µm; constant media ignore it
 
+// A collimated beam at a field angle through the paraxial entrance pupil of `stop`, not aimed.
+snell::Beam beam(const SequentialLens& lens, double field_deg, double epd, int stop = 1) {
+  return snell::Beam(lens, kWavelength, snell::Field::angle(field_deg), epd, {.stop_surface = stop});
+}
+
 SequentialSurface surface(double curvature, double conic, double thickness, double n_after) {
   SequentialSurface s;
   s.curvature = curvature, s.conic = conic, s.thickness = thickness;
@@ -76,15 +81,13 @@ TEST(BestFocus, PerfectConicFocusesAtItsGeometricFocus) {
   // rms/|δslope| ≈ 1e-15/0.03 mm; 1e-10 mm leaves a wide margin.
   constexpr double kRms = 1e-12, kZ = 1e-10;
   const snell::BestFocus b =
-      snell::best_focus(perfect_surface(), kWavelength, 0, 10, snell::gaussian_quadrature(6, 12));
+      snell::best_focus(perfect_surface(), beam(perfect_surface(), 0, 10), snell::gaussian_quadrature(6, 12));
   EXPECT_EQ(b.rays, 72);
   EXPECT_TRUE(b.converged);
   EXPECT_NEAR(b.z, kPerfectFocus, kZ) << b;
   EXPECT_LE(b.rms, kRms) << b;
   // And a plane 1 mm away sees the cone: RMS = 1 mm · RMS slope, far from 0.
-  const auto tf = snell::through_focus(perfect_surface(), kWavelength, 0, 10,
-                                       snell::gaussian_quadrature(6, 12), kPerfectFocus - 1,
-                                       kPerfectFocus + 1, 2);
+  const auto tf = snell::through_focus(perfect_surface(), beam(perfect_surface(), 0, 10), snell::gaussian_quadrature(6, 12), kPerfectFocus - 1, kPerfectFocus + 1, 2);
   ASSERT_EQ(tf.size(), 3u);
   EXPECT_GT(tf[0].rms, 1e-2);
   EXPECT_LE(tf[1].rms, kRms) << tf[1];
@@ -101,7 +104,7 @@ TEST(BestFocus, SphericalSingletLiesBetweenParaxialAndMarginalFocus) {
       snell::trace_real_ray(lens, kWavelength, {0, epd / 2, 0}, {0, 0, 1}, z_paraxial);
   ASSERT_EQ(m.fate, snell::RayFate::arrived);
   const double z_marginal = z_paraxial - m.point.y * m.direction.z / m.direction.y;
-  const snell::BestFocus b = snell::best_focus(lens, kWavelength, 0, epd, pupil);
+  const snell::BestFocus b = snell::best_focus(lens, beam(lens, 0, epd), pupil);
   EXPECT_LT(z_marginal, b.z) << b;
   EXPECT_LT(b.z, z_paraxial) << b;
   // Third order: the transverse error is a ρ³ + b ρ (b from defocus); the mean of (aρ³ + bρ)² over
@@ -117,7 +120,7 @@ TEST(BestFocus, SphericalSingletLiesBetweenParaxialAndMarginalFocus) {
   constexpr double kQuadratic = 1e-12;
   const int steps = 2000;
   const double half = 0.2, step = 2 * half / steps;
-  const auto tf = snell::through_focus(lens, kWavelength, 0, epd, pupil, b.z - half, b.z + half, steps);
+  const auto tf = snell::through_focus(lens, beam(lens, 0, epd), pupil, b.z - half, b.z + half, steps);
   ASSERT_EQ(tf.size(), static_cast<std::size_t>(steps + 1));
   const auto best = std::min_element(tf.begin(), tf.end(), [](const auto& a, const auto& c) { return a.rms < c.rms; });
   EXPECT_LE(std::fabs(best->z - b.z), step / 2 + 1e-12) << *best << " " << b;
@@ -130,29 +133,9 @@ TEST(BestFocus, SphericalSingletLiesBetweenParaxialAndMarginalFocus) {
   // Each plane against spot()'s own RMS about the centroid (traced to that plane): 1e-12 relative,
   // the difference between carrying the lines from one plane and tracing to each.
   for (int i : {0, 700, 1000, 2000}) {
-    const snell::SpotFigures s = snell::spot(lens, kWavelength, 0, epd, pupil, tf[i].z);
+    const snell::SpotFigures s = snell::spot(lens, beam(lens, 0, epd), pupil, tf[i].z);
     EXPECT_NEAR(tf[i].rms, s.rms_centroid, 1e-12 * s.rms_centroid) << tf[i];
   }
-}
-
-TEST(BestFocus, ALaunchPlaneBeyondTheCentreOfCurvatureIsTheSameBeam) {
-  // On axis a collimated beam is the same lines whatever plane it is launched from. Launched from
-  // z = 40, beyond surface 1's centre of curvature (z = 30), trace_real_ray alone would meet the
-  // sphere on its far side (intersect_surface's root choice, docs/LENSES.md "Analyses"); the
-  // analyses move each launch point along its line to z = 0 first, so the answers agree to
-  // rounding (1e-12 mm: the move adds ~40 mm·1e-16 per coordinate).
-  SequentialLens lens;
-  lens.surfaces = {surface(1 / kPerfectR, 0, 100, kPerfectN)};
-  const auto pupil = snell::gaussian_quadrature(4, 8);
-  const snell::BestFocus a = snell::best_focus(lens, kWavelength, 0, 10, pupil, 0);
-  const snell::BestFocus b = snell::best_focus(lens, kWavelength, 0, 10, pupil, 40);
-  EXPECT_EQ(a.rays, b.rays);
-  EXPECT_NEAR(a.z, b.z, 1e-10) << a << b;
-  EXPECT_NEAR(a.rms, b.rms, 1e-12) << a << b;
-  const snell::TransverseRayFan fa = snell::transverse_ray_fan(lens, kWavelength, 0, 10, 90, 5, 0);
-  const snell::TransverseRayFan fb = snell::transverse_ray_fan(lens, kWavelength, 0, 10, 90, 5, 40);
-  for (std::size_t i = 0; i < fa.tangential.size(); ++i)
-    EXPECT_NEAR(fa.tangential[i].ey, fb.tangential[i].ey, 1e-12) << fb.tangential[i];
 }
 
 TEST(BestFocus, OffAxisAndBadArguments) {
@@ -160,12 +143,12 @@ TEST(BestFocus, OffAxisAndBadArguments) {
   // better (the quadratic's minimum).
   const SequentialLens lens = singlet();
   const auto pupil = snell::gaussian_quadrature(6, 12);
-  const snell::BestFocus b = snell::best_focus(lens, kWavelength, 5, 10, pupil);
-  const snell::SpotFigures at = snell::spot(lens, kWavelength, 5, 10, pupil, b.z);
+  const snell::BestFocus b = snell::best_focus(lens, beam(lens, 5, 10), pupil);
+  const snell::SpotFigures at = snell::spot(lens, beam(lens, 5, 10), pupil, b.z);
   EXPECT_NEAR(b.rms, at.rms_centroid, 1e-12 * at.rms_centroid) << b;
   for (double dz : {-1e-3, 1e-3})
-    EXPECT_GT(snell::spot(lens, kWavelength, 5, 10, pupil, b.z + dz).rms_centroid, b.rms);
-  EXPECT_THROW(snell::through_focus(lens, kWavelength, 0, 10, pupil, 90, 110, 0), snell::InvalidInput);
+    EXPECT_GT(snell::spot(lens, beam(lens, 5, 10), pupil, b.z + dz).rms_centroid, b.rms);
+  EXPECT_THROW(snell::through_focus(lens, beam(lens, 0, 10), pupil, 90, 110, 0), snell::InvalidInput);
   std::ostringstream os;
   os << b << snell::FocusSample{};
   EXPECT_NE(os.str().find("curvature="), std::string::npos);
@@ -180,7 +163,7 @@ TEST(TransverseRayFan, SmallApertureSingletIsOddAndCubic) {
   const SequentialLens lens = singlet();
   const double epd = 4, z = snell::paraxial(lens, kWavelength).z_image;
   const int n = 21;
-  const snell::TransverseRayFan fan = snell::transverse_ray_fan(lens, kWavelength, 0, epd, z, n);
+  const snell::TransverseRayFan fan = snell::transverse_ray_fan(lens, beam(lens, 0, epd), z, n);
   ASSERT_EQ(fan.tangential.size(), static_cast<std::size_t>(n));
   ASSERT_TRUE(fan.chief_arrived);
   EXPECT_EQ(fan.tangential[n / 2].pupil, 0.0);
@@ -214,13 +197,13 @@ TEST(TransverseRayFan, SmallApertureSingletIsOddAndCubic) {
     EXPECT_NEAR(fan.sagittal[i].ex, fan.tangential[i].ey, kOdd) << fan.sagittal[i];
     EXPECT_EQ(fan.sagittal[i].ey, 0.0);
   }
-  EXPECT_THROW(snell::transverse_ray_fan(lens, kWavelength, 0, epd, z, 1), snell::InvalidInput);
+  EXPECT_THROW(snell::transverse_ray_fan(lens, beam(lens, 0, epd), z, 1), snell::InvalidInput);
 }
 
 TEST(TransverseRayFan, VignettedRaysAreMarked) {
   SequentialLens lens = singlet();
   lens.surfaces[0].semi_diameter = 3;
-  const snell::TransverseRayFan fan = snell::transverse_ray_fan(lens, kWavelength, 0, 10, 100, 5);
+  const snell::TransverseRayFan fan = snell::transverse_ray_fan(lens, beam(lens, 0, 10), 100, 5);
   // p = ±1 (5 mm) and ±0.5 (2.5 mm) against a 3 mm aperture.
   EXPECT_FALSE(fan.tangential[0].arrived);
   EXPECT_TRUE(std::isnan(fan.tangential[0].ey));
@@ -288,7 +271,7 @@ TEST(Wavefront, PerfectConicHasNoWavefrontError) {
   // 1e-9 waves leaves 50×.
   constexpr double kWaves = 1e-9;
   const snell::WavefrontFigures w =
-      snell::wavefront_error(perfect_surface(), kWavelength, 0, 10, snell::gaussian_quadrature(6, 12));
+      snell::wavefront_error(perfect_surface(), beam(perfect_surface(), 0, 10), snell::gaussian_quadrature(6, 12));
   EXPECT_EQ(w.rays, 72);
   EXPECT_LE(w.rms_waves, kWaves) << w;
   EXPECT_LE(w.peak_to_valley_waves, kWaves) << w;
@@ -308,13 +291,11 @@ TEST(Wavefront, StopInsideTheGlassLaunchesFromAVirtualPupil) {
   SequentialLens lens = perfect_surface();
   lens.surfaces[0].thickness = 40;
   lens.surfaces.push_back(surface(0, 0, 50, kPerfectN));
-  snell::WavefrontOptions o;
-  o.stop_surface = 2;
   const double zE = snell::paraxial_system(lens, kWavelength, 2, 10).pupils.z_entrance;
   EXPECT_NEAR(zE, 40 / (kPerfectN - 40 * (kPerfectN - 1) / kPerfectR), 1e-12);
   ASSERT_GT(zE, 0);
   const snell::WavefrontFigures w =
-      snell::wavefront_error(lens, kWavelength, 0, 10, snell::gaussian_quadrature(6, 12), o);
+      snell::wavefront_error(lens, beam(lens, 0, 10, 2), snell::gaussian_quadrature(6, 12));
   EXPECT_EQ(w.rays, 72);
   EXPECT_NEAR(w.reference_radius, kPerfectFocus - 40, 1e-12) << w;
   EXPECT_LE(w.rms_waves, kWaves) << w;
@@ -336,14 +317,13 @@ TEST(Wavefront, ConcentricSurfaceOffAxisIsTheAxialWavefrontRotated) {
   SequentialLens lens;
   lens.surfaces = {surface(1 / R, 0, R, n), surface(0, 0, 2 * R, n)};
   snell::WavefrontOptions axial, field;
-  axial.stop_surface = field.stop_surface = 2;
   axial.z_image = R + 2 * R;
   field.z_image = R + 2 * R * std::cos(a);
   const auto pupil = snell::gaussian_quadrature(4, 10);
   std::vector<snell::PupilPoint> squeezed = pupil;
   for (snell::PupilPoint& p : squeezed) p.y *= std::cos(a);
-  const snell::WavefrontFigures w0 = snell::wavefront_error(lens, kWavelength, 0, 10, squeezed, axial);
-  const snell::WavefrontFigures wa = snell::wavefront_error(lens, kWavelength, a_deg, 10, pupil, field);
+  const snell::WavefrontFigures w0 = snell::wavefront_error(lens, beam(lens, 0, 10, 2), squeezed, axial);
+  const snell::WavefrontFigures wa = snell::wavefront_error(lens, beam(lens, a_deg, 10, 2), pupil, field);
   EXPECT_NEAR(wa.reference_radius, 2 * R, 1e-12) << wa;
   EXPECT_NEAR(w0.reference_radius, 2 * R, 1e-12) << w0;
   ASSERT_EQ(w0.rays, 40);
@@ -371,7 +351,7 @@ TEST(Wavefront, DefocusedPerfectWaveMatchesTheExactSphereDistance) {
   for (double delta : {-0.5, 0.2}) {
     snell::WavefrontOptions o;
     o.z_image = kPerfectFocus + delta;
-    const snell::WavefrontFigures w = snell::wavefront_error(lens, kWavelength, 0, 10, pupil, o);
+    const snell::WavefrontFigures w = snell::wavefront_error(lens, beam(lens, 0, 10), pupil, o);
     const double R = kPerfectFocus + delta, Lc = R - delta;
     ASSERT_EQ(w.samples.size(), pupil.size());
     for (const snell::OpdSample& s : w.samples) {
@@ -397,20 +377,20 @@ TEST(Wavefront, SphericalSingletAgainstSeidel) {
   const double epd = 10;
   const double W040 = seidel_spherical(lens, epd / 2) / 8 / (kWavelength * 1e-3);  // waves
   const snell::WavefrontFigures w =
-      snell::wavefront_error(lens, kWavelength, 0, epd, snell::gaussian_quadrature(6, 12));
+      snell::wavefront_error(lens, beam(lens, 0, epd), snell::gaussian_quadrature(6, 12));
   const double rms_seidel = std::fabs(W040) * 2 / (3 * std::sqrt(5.0));
   EXPECT_NEAR(w.rms_waves, rms_seidel, kSeidel * rms_seidel) << w << " W040=" << W040;
   EXPECT_GT(std::fabs(W040), 0.3);  // ≈ 0.43 waves: a real aberration, not rounding
   // The marginal ray's OPD (a ray of its own) against −W040.
   const snell::WavefrontFigures m =
-      snell::wavefront_error(lens, kWavelength, 0, epd, {{0, 1, 1}, {0, 0, 1}});
+      snell::wavefront_error(lens, beam(lens, 0, epd), {{0, 1, 1}, {0, 0, 1}});
   EXPECT_NEAR(m.samples[0].opd_waves, -W040, kSeidel * std::fabs(W040)) << m.samples[0].opd_waves;
   EXPECT_EQ(m.samples[1].opd_waves, 0.0);  // the chief ray against itself
   // On axis the wavefront is symmetric: removing tilt removes nothing.
   snell::WavefrontOptions tilt;
   tilt.remove_tilt = true;
   const snell::WavefrontFigures t =
-      snell::wavefront_error(lens, kWavelength, 0, epd, snell::gaussian_quadrature(6, 12), tilt);
+      snell::wavefront_error(lens, beam(lens, 0, epd), snell::gaussian_quadrature(6, 12), tilt);
   EXPECT_NEAR(t.rms_waves, w.rms_waves, 1e-9);
   EXPECT_NEAR(t.tilt_y_waves, 0, 1e-9);
 }
@@ -424,8 +404,8 @@ TEST(Wavefront, TiltRemovalIsALeastSquaresFit) {
   const auto pupil = snell::gaussian_quadrature(6, 12);
   snell::WavefrontOptions tilt;
   tilt.remove_tilt = true;
-  const snell::WavefrontFigures a = snell::wavefront_error(lens, kWavelength, 3, 10, pupil);
-  const snell::WavefrontFigures b = snell::wavefront_error(lens, kWavelength, 3, 10, pupil, tilt);
+  const snell::WavefrontFigures a = snell::wavefront_error(lens, beam(lens, 3, 10), pupil);
+  const snell::WavefrontFigures b = snell::wavefront_error(lens, beam(lens, 3, 10), pupil, tilt);
   EXPECT_LE(b.rms_waves, a.rms_waves + 1e-12) << a << b;
   EXPECT_EQ(a.tilt_y_waves, 0.0);
   EXPECT_NE(b.tilt_y_waves, 0.0);

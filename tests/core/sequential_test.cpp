@@ -2,6 +2,7 @@
 // each against a closed form computed here, independently of sequential.cpp (in long double
 // where the closed form itself would otherwise round as much as the code under test).
 #include <snell/core/error.hpp>
+#include <snell/core/lens_analysis.hpp>
 #include <snell/core/sequential.hpp>
 
 #include <gtest/gtest.h>
@@ -287,22 +288,12 @@ TEST(PupilSampling, WeightedSpotsUseTheWeights) {
   lens.surfaces = {surface(0, 0, 10, 1.5)};
   const double epd = 8;
   for (double field : {0.0, 3.0}) {
-    const snell::SpotFigures s = snell::spot(lens, kWavelength, field, epd, snell::gaussian_quadrature(3, 8), 10);
+    const snell::SpotFigures s = snell::spot(lens, snell::Beam(lens, kWavelength, snell::Field::angle(field), epd), snell::gaussian_quadrature(3, 8), 10);
     EXPECT_EQ(s.rays, 24);
     EXPECT_NEAR(s.rms_centroid, epd / (2 * std::sqrt(2.0)), 1e-14 * epd) << field;
     EXPECT_FALSE(std::isnan(s.chief_y));  // no (0, 0) sample: the chief ray is traced on its own
     EXPECT_NEAR(s.centroid_y, s.chief_y, 1e-14 * epd) << field;
   }
-  // Unit weights reproduce the unweighted spot bit for bit (the same sums, multiplied by 1).
-  SequentialLens singlet;
-  singlet.surfaces = {surface(1 / 102.4, 0, 3.6, 1.5168), surface(-1 / 102.4, 0, 98.5, 1)};
-  const auto hex = snell::hexapolar(6);
-  const snell::SpotFigures a = snell::spot(singlet, kWavelength, 5, 10, hex, 102);
-  const snell::SpotFigures b = snell::spot(singlet, kWavelength, 5, 10, snell::with_unit_weights(hex), 102);
-  EXPECT_EQ(a.rays, b.rays);
-  EXPECT_EQ(a.rms_centroid, b.rms_centroid);
-  EXPECT_EQ(a.max_chief, b.max_chief);
-  EXPECT_EQ(a.centroid_y, b.centroid_y);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -50,7 +50,7 @@ void expect_same_file(const snell::LensFile& a, const snell::LensFile& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.wavelength_um, b.wavelength_um);
   EXPECT_EQ(a.entrance_pupil_diameter, b.entrance_pupil_diameter);
-  EXPECT_EQ(a.field_angles_deg, b.field_angles_deg);
+  EXPECT_EQ(a.fields, b.fields);
   EXPECT_EQ(a.stop_surface, b.stop_surface);
   expect_same_lens(a.lens, b.lens);
 }
@@ -71,7 +71,7 @@ TEST(SnellLensFile, SingletIsTheNeutralSinglet) {
   // `d` is lambda_d_um, 0.5875618; the JSON's 587.5618 nm divided by 1000 is one rounding away.
   EXPECT_NEAR(z.file.wavelength_um, j.wavelength_um, 1.2e-16);
   EXPECT_EQ(z.file.entrance_pupil_diameter, j.entrance_pupil_diameter);
-  EXPECT_EQ(z.file.field_angles_deg, j.field_angles_deg);
+  EXPECT_EQ(z.file.fields, j.fields);
   EXPECT_EQ(z.file.stop_surface, j.stop_surface);
   ASSERT_EQ(z.wavelengths.size(), 1u);
   EXPECT_EQ(z.wavelengths[0].um, snell::lambda_d_um);
@@ -117,7 +117,7 @@ TEST(SnellLensFile, HandTypedCookeTripletIsTheJsonTriplet) {
   EXPECT_EQ(z.primary_wavelength, 2);
   EXPECT_NEAR(z.file.wavelength_um, j.wavelength_um, 1.2e-16);
   EXPECT_EQ(z.file.entrance_pupil_diameter, j.entrance_pupil_diameter);
-  EXPECT_EQ(z.file.field_angles_deg, j.field_angles_deg);
+  EXPECT_EQ(z.file.fields, j.fields);
   EXPECT_EQ(z.file.stop_surface, j.stop_surface);
   ASSERT_EQ(z.file.lens.surfaces.size(), j.lens.surfaces.size());
   for (std::size_t i = 0; i < j.lens.surfaces.size(); ++i) {
@@ -197,7 +197,7 @@ TEST(SnellLensFile, GrammarByExample) {
   EXPECT_EQ(z.primary_wavelength, 2);
   EXPECT_EQ(z.file.wavelength_um, snell::lambda_d_um);
   EXPECT_EQ(z.f_number, 5.0);
-  EXPECT_EQ(z.file.field_angles_deg, (std::vector<double>{0, -3.5}));
+  EXPECT_EQ(z.file.fields, (std::vector<snell::Field>{snell::Field::angle(0), snell::Field::angle(-3.5)}));
   EXPECT_EQ(z.file.stop_surface, 3);
   EXPECT_EQ(z.file.lens.object_medium.index(0.5), 1.0);
   const auto& s = z.file.lens.surfaces;
@@ -329,8 +329,10 @@ TEST(SnellLensFile, ErrorsNameTheFileAndLine) {
   EXPECT_CONTAINS(message(p), p + ": no 'wavelengths' line");
   p = variant("aperture.lens", "aperture", "aperture na 0.1", &line);
   EXPECT_CONTAINS(message(p), at(p) + "aperture: write 'aperture epd D'");
-  p = variant("object.lens", "object", "object 1000", &line);
-  EXPECT_CONTAINS(message(p), at(p) + "object: only an object at infinity");
+  p = variant("object.lens", "object", "object far", &line);
+  EXPECT_CONTAINS(message(p), at(p) + "object distance: 'far' is not");
+  p = variant("heights.lens", "fields", "fields height 0 2", &line);
+  EXPECT_CONTAINS(message(p), at(p) + "fields height: an object at infinity has field angles, not heights");
   p = variant("noimage.lens", "image", "");
   EXPECT_CONTAINS(message(p), p + ":9: the file ends inside the surface table: no 'image' line");
   p = variant("keyword_in_table.lens", "     -102.4", "fields 3", &line);
@@ -356,6 +358,31 @@ TEST(SnellLensFile, WriteFailsOnAnUnwritablePathAndForCiddorAir) {
   snell::SnellLens air = z;
   air.file.lens.surfaces[1].medium_after = snell::Medium::air();
   EXPECT_THROW(snell::format_snell_lens(air), snell::InvalidInput);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SnellLensFile, AFiniteObjectWithHeightsReadsAndWritesBack) {
+  // 'object 250' puts the object plane 250 mm before surface 1; 'fields height …' are object
+  // heights in mm. Written back, both read the same, bit for bit.
+  const std::string path = variant("finite.lens", "object", "object 250");
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("fields 0 5"), 10, "fields height 0 2.5");
+  std::ofstream(path) << text;
+  const snell::SnellLens a = snell::read_snell_lens(path);
+  EXPECT_EQ(a.file.lens.object_distance, 250);
+  EXPECT_EQ(a.file.fields, (std::vector<snell::Field>{snell::Field::object_height(0), snell::Field::object_height(2.5)}));
+  const std::string again = ::testing::TempDir() + "finite_again.lens";
+  snell::write_snell_lens(a, again);
+  const snell::SnellLens b = snell::read_snell_lens(again);
+  EXPECT_EQ(b.file.lens.object_distance, 250);
+  EXPECT_EQ(b.file.fields, a.file.fields);
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ TEST(ZmxFile, SingletIsTheNeutralSinglet) {
   // The .zmx says 5.875618E-1 µm, the JSON 587.5618 nm, divided by 1000: one rounding apart.
   EXPECT_NEAR(z.wavelength_um, j.wavelength_um, 1.2e-16);
   EXPECT_EQ(z.entrance_pupil_diameter, j.entrance_pupil_diameter);
-  EXPECT_EQ(z.field_angles_deg, j.field_angles_deg);
+  EXPECT_EQ(z.fields, j.fields);
   EXPECT_EQ(z.stop_surface, j.stop_surface);
   expect_same_lens(z.lens, j.lens);
 }
@@ -75,7 +75,7 @@ TEST(ZmxFile, Utf16CopyReadsTheSame) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.wavelength_um, b.wavelength_um);
   EXPECT_EQ(a.entrance_pupil_diameter, b.entrance_pupil_diameter);
-  EXPECT_EQ(a.field_angles_deg, b.field_angles_deg);
+  EXPECT_EQ(a.fields, b.fields);
   EXPECT_EQ(a.stop_surface, b.stop_surface);
   expect_same_lens(a.lens, b.lens);
   snell_test::expect_singlet_reference_figures(b);
@@ -97,7 +97,7 @@ TEST(ZmxFile, Utf16BigEndianAndWithoutBomReadTheSame) {
     std::ofstream(path, std::ios::binary) << bytes;
     const snell::LensFile b = snell::read_zmx_lens(path);
     EXPECT_EQ(a.name, b.name);
-    EXPECT_EQ(a.field_angles_deg, b.field_angles_deg);
+    EXPECT_EQ(a.fields, b.fields);
     expect_same_lens(a.lens, b.lens);
   }
 }
@@ -189,7 +189,7 @@ TEST(ZmxFile, OlderStyleAsphereInModelGlassWithFnum) {
   EXPECT_EQ(z.wavelengths[1].weight, 2.0);
   EXPECT_EQ(z.primary_wavelength, 2);
   EXPECT_EQ(z.file.wavelength_um, 0.5875618);
-  EXPECT_EQ(z.file.field_angles_deg, (std::vector<double>{0, 3.5}));
+  EXPECT_EQ(z.file.fields, (std::vector<snell::Field>{snell::Field::angle(0), snell::Field::angle(3.5)}));
   EXPECT_EQ(z.file.stop_surface, 1);
   ASSERT_EQ(z.file.lens.surfaces.size(), 2u);
   const snell::SequentialSurface& s = z.file.lens.surfaces[0];
@@ -235,8 +235,10 @@ TEST(ZmxFile, ErrorsNameTheFileAndLine) {
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": GLAS: unknown glass 'UNOBTAINIUM'");
   p = variant("type.zmx", "TYPE STANDARD", "TYPE TOROIDAL", &line);
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": surface type 'TOROIDAL' is not read");
-  p = variant("object.zmx", "DISZ INFINITY", "DISZ 1000", &line);
-  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": DISZ 1000 on SURF 0: only an object at infinity");
+  p = variant("heights.zmx", "FTYP", "FTYP 1 0 2 3 0 0 0", &line);
+  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FTYP 1 (object heights) with the object at infinity");
+  p = variant("paraxial_height.zmx", "FTYP", "FTYP 2 0 2 3 0 0 0", &line);
+  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FTYP 2: only field types 0 (angle in degrees) and 1");
   p = variant("xfield.zmx", "XFLN", "XFLN 0 1 0", &line);
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": XFLN: field 2 has x angle 1");
   p = variant("mirror.zmx", "GLAS", "GLAS MIRROR 0 0", &line);
@@ -252,6 +254,28 @@ TEST(ZmxFile, ErrorsNameTheFileAndLine) {
   p = variant("nowave.zmx", "FTYP", "FTYP 0 0 2 4 0 0 0");
   EXPECT_CONTAINS(message(p), p + ": FTYP says 4 wavelengths but 3 are given");
   EXPECT_CONTAINS(message("/nonexistent/lens.zmx"), "/nonexistent/lens.zmx: cannot read");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ZmxFile, AFiniteObjectWithObjectHeights) {
+  // DISZ on SURF 0 is the object distance, FTYP 1 makes the YFLN values object heights (mm): the
+  // singlet at 500 mm with heights 0 and 5 mm.
+  std::string text = singlet_text();
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  swap("DISZ INFINITY", "DISZ 500");
+  swap("FTYP 0 0 2", "FTYP 1 0 2");
+  const std::string path = ::testing::TempDir() + "finite_object.zmx";
+  std::ofstream(path) << text;
+  const snell::LensFile f = snell::read_zmx_lens(path);
+  EXPECT_EQ(f.lens.object_distance, 500);
+  EXPECT_EQ(f.fields, (std::vector<snell::Field>{snell::Field::object_height(0), snell::Field::object_height(5)}));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // The shared singlet's reference figures (needs ../shared/data/lenses/singlet_nbk7_f100.json and
 // singlet_nbk7_f100.reference.json, from two independent lens programs that agree to 1e-12
 // relative, paraxial to 1e-15), for every test of a lens reader that must reproduce them.
+#include <snell/core/lens_analysis.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/lens_file.hpp>
 
@@ -49,11 +50,14 @@ inline void expect_singlet_paraxial(const snell::LensFile& f) {
 inline void expect_singlet_spots(const snell::LensFile& f) {
   const auto ref = singlet_reference();
   const snell::ParaxialFigures p = snell::paraxial(f.lens, f.wavelength_um);
-  const auto pupil = snell::hexapolar(20);
-  for (double field : f.field_angles_deg) {
+  const auto pupil = snell::with_unit_weights(snell::hexapolar(20));
+  for (const snell::Field& f_field : f.fields) {
+    ASSERT_EQ(f_field.kind, snell::Field::Kind::angle);
+    const double field = f_field.value;
     const auto& r = ref.at("spots").at(field == 0 ? "0.0" : "5.0").at("hexapolar_20_rings");
-    const snell::SpotFigures s =
-        snell::spot(f.lens, f.wavelength_um, field, f.entrance_pupil_diameter, pupil, p.z_image);
+    const snell::Beam beam(f.lens, f.wavelength_um, f_field, f.entrance_pupil_diameter,
+                           {.stop_surface = f.stop_surface});
+    const snell::SpotFigures s = snell::spot(f.lens, beam, pupil, p.z_image);
     EXPECT_EQ(s.rays, r.at("n_rays").get<int>());
     for (const auto& [name, got] : {std::pair{"rms_radius_centroid_mm", s.rms_centroid},
                                     {"max_radius_centroid_mm", s.max_centroid},
@@ -74,7 +78,7 @@ inline void expect_singlet_spots(const snell::LensFile& f) {
 inline void expect_singlet_reference_figures(const snell::LensFile& f) {
   EXPECT_NEAR(f.lens.surfaces[0].medium_after.index(f.wavelength_um),
               singlet_reference().at("n_N-BK7").get<double>(), 4.5e-16);
-  ASSERT_EQ(f.field_angles_deg.size(), 2u);
+  ASSERT_EQ(f.fields.size(), 2u);
   expect_singlet_paraxial(f);
   expect_singlet_spots(f);
 }

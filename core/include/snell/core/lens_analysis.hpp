@@ -1,34 +1,60 @@
 #pragma once
-// snell/core/lens_analysis.hpp — the analyses of issue 5 §4 on a SequentialLens: through-focus RMS
-// spot and best focus, transverse ray fans, chromatic focal shift, and the optical path difference
-// (OPD) with the RMS wavefront error against the reference sphere.
+// snell/core/lens_analysis.hpp — the analyses of issue 5 §4 on a SequentialLens: spot figures
+// (one wavelength or several with weights), through-focus RMS spot and best focus, transverse ray
+// fans, chromatic focal shift, and the optical path difference (OPD) with the RMS wavefront error
+// against the reference sphere.
 //
-// Everything here is built on sequential.hpp's public API (trace_real_ray, intersect_surface, the
-// certified refraction kernel, paraxial and paraxial_system) and keeps its conventions: light along
-// +z, surface 1's vertex at z = 0, millimetres, wavelengths in µm, an object at infinity, a
-// collimated beam at field angle a in the y–z plane (direction (0, sin a, cos a)) launched through
-// the pupil points (Px, Py)·EPD/2 of a plane z = z_pupil (0 is surface 1's vertex plane; the
-// paraxial entrance pupil's z comes from paraxial_system). No ray aiming: the pupil is paraxial.
-// Each launch point is first moved along its own line to the plane z = 0 (the same ray): an origin
-// beyond surface 1's centre of curvature would make intersect_surface take the far-side root.
+// Every analysis launches its rays through a Beam (beam.hpp): one field and one wavelength, an
+// object at infinity or at a finite distance, the paraxial entrance pupil of the beam's stop, with
+// or without ray aiming. The conventions are sequential.hpp's: light along +z, surface 1's vertex
+// at z = 0, millimetres, wavelengths in µm. Polychromatic figures take several beams of one field
+// (one per wavelength, weighted by Beam::weight() times the pupil weights); the first is the
+// primary, whose chief ray and paraxial image are the references.
 //
 // Straight lines after the last surface. Every ray that arrives leaves the last surface as a line in
 // a homogeneous medium, so its intercept with a plane z is affine in z. The RMS spot radius about
 // the centroid is then RMS²(z) = P + 2Q s + R s² (s = z − z_ref) exactly, and best_focus() solves it
 // in closed form rather than searching (docs/LENSES.md, "Analyses").
 //
-// Outcomes, not errors: rays that are vignetted, miss a surface or are totally internally reflected
-// are left out of the means (as in spot()); a fan point that does not arrive is NaN with
-// `arrived = false`. Bad arguments (no wavelengths, fewer than 2 fan points, steps < 1, a
-// telecentric pupil where the reference sphere needs a finite one) throw snell::InvalidInput.
+// Outcomes, not errors: rays that are vignetted, miss a surface, are totally internally reflected
+// or cannot be aimed are left out of the means; a fan point that does not arrive is NaN with
+// `arrived = false`. Bad arguments (no beams, fewer than 2 fan points, steps < 1, a telecentric
+// exit pupil where the reference sphere needs a finite one) throw snell::InvalidInput.
+#include <snell/core/beam.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/core/vec3.hpp>
 
 #include <iosfwd>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace snell {
+
+// ---------------------------------------------------------------------------------------------
+// Spot figures
+
+/// Spot figures on a plane, about the centroid and about the chief ray (the primary beam's ray
+/// through the pupil centre). The centroid and RMS radii are weighted means over the rays that
+/// arrived (weight: pupil weight × beam weight); the maxima are over the rays with weight > 0.
+struct SpotFigures {
+  int rays = 0;        ///< rays that arrived
+  double centroid_x = 0, centroid_y = 0;
+  double chief_x = 0, chief_y = 0;  ///< NaN when the chief ray does not arrive
+  double rms_centroid = 0, max_centroid = 0;
+  double rms_chief = 0, max_chief = 0;  ///< NaN when the chief ray does not arrive
+};
+std::ostream& operator<<(std::ostream& os, const SpotFigures& s);
+
+/// Every beam's rays through the pupil points, onto the plane z = z_plane, in one batched trace per
+/// beam (trace_real_rays; bit for bit what trace_real_ray gives). Beams of one field at several
+/// wavelengths give the polychromatic spot. Throws InvalidInput for no beams.
+SpotFigures spot(const SequentialLens& lens, std::span<const Beam> beams,
+                 const std::vector<PupilPoint>& pupil, double z_plane);
+inline SpotFigures spot(const SequentialLens& lens, const Beam& beam,
+                        const std::vector<PupilPoint>& pupil, double z_plane) {
+  return spot(lens, std::span<const Beam>(&beam, 1), pupil, z_plane);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Through focus and best focus
@@ -45,18 +71,23 @@ std::ostream& operator<<(std::ostream& os, const FocusSample& s);
 /// included; steps ≥ 1). The rays are traced once (to the first plane) and carried along their
 /// final straight lines, so every plane sees the same rays. Equal to spot(…).rms_centroid on each
 /// plane to rounding.
-std::vector<FocusSample> through_focus(const SequentialLens& lens, double wavelength_um,
-                                       double field_deg, double epd,
+std::vector<FocusSample> through_focus(const SequentialLens& lens, std::span<const Beam> beams,
                                        const std::vector<PupilPoint>& pupil, double z_from,
-                                       double z_to, int steps, double z_pupil = 0);
+                                       double z_to, int steps);
+inline std::vector<FocusSample> through_focus(const SequentialLens& lens, const Beam& beam,
+                                              const std::vector<PupilPoint>& pupil, double z_from,
+                                              double z_to, int steps) {
+  return through_focus(lens, std::span<const Beam>(&beam, 1), pupil, z_from, z_to, steps);
+}
 
 /// The plane of least RMS spot radius about the centroid, in closed form: with the rays' intercepts
 /// x_i + s a_i, y_i + s b_i on the plane z_ref + s (a, b the direction's slopes dx/dz, dy/dz) and
 /// δ their deviations from the weighted means, RMS²(s) = Σw |δp + s δa|² / Σw is a quadratic in s,
 /// least at s* = −Σw δp·δa / Σw |δa|². The RMS is then re-evaluated at s* as a sum of squares (no
 /// cancellation). Exact for straight rays, i.e. always after the last surface; z_ref is the
-/// paraxial focus. When every ray is parallel (Σw |δa|² = 0, e.g. an afocal beam) the RMS does not
-/// depend on z: `z` is the paraxial focus and `converged` false. With no arriving ray, rays = 0.
+/// primary beam's paraxial image. When every ray is parallel (Σw |δa|² = 0, e.g. an afocal beam)
+/// the RMS does not depend on z: `z` is the paraxial image and `converged` false. With no arriving
+/// ray, rays = 0.
 struct BestFocus {
   double z = 0;               ///< the plane of least RMS
   double rms = 0;             ///< the RMS there (mm)
@@ -65,8 +96,12 @@ struct BestFocus {
   bool converged = true;      ///< false when the RMS does not depend on z
 };
 std::ostream& operator<<(std::ostream& os, const BestFocus& b);
-BestFocus best_focus(const SequentialLens& lens, double wavelength_um, double field_deg,
-                     double epd, const std::vector<PupilPoint>& pupil, double z_pupil = 0);
+BestFocus best_focus(const SequentialLens& lens, std::span<const Beam> beams,
+                     const std::vector<PupilPoint>& pupil);
+inline BestFocus best_focus(const SequentialLens& lens, const Beam& beam,
+                            const std::vector<PupilPoint>& pupil) {
+  return best_focus(lens, std::span<const Beam>(&beam, 1), pupil);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Transverse ray fans
@@ -89,8 +124,8 @@ struct TransverseRayFan {
 /// Tangential and sagittal fans of n_points ≥ 2 rays each, at the pupil coordinates
 /// p_i = (2i − (n − 1))/(n − 1), i = 0..n−1 (exactly antisymmetric: p_{n−1−i} = −p_i; odd n
 /// includes 0), onto the plane z = z_plane.
-TransverseRayFan transverse_ray_fan(const SequentialLens& lens, double wavelength_um,
-                                    double field_deg, double epd, double z_plane, int n_points, double z_pupil = 0);
+TransverseRayFan transverse_ray_fan(const SequentialLens& lens, const Beam& beam, double z_plane,
+                                    int n_points);
 
 // ---------------------------------------------------------------------------------------------
 // Chromatic focal shift
@@ -111,8 +146,7 @@ std::vector<ChromaticFocus> chromatic_focal_shift(const SequentialLens& lens,
 
 /// Where the wavefront is measured.
 struct WavefrontOptions {
-  int stop_surface = 1;          ///< 1-based; sets the paraxial entrance and exit pupils
-  std::optional<double> z_image;  ///< image plane; default the paraxial focus
+  std::optional<double> z_image;  ///< image plane; default the beam's paraxial image
   bool remove_tilt = false;      ///< also remove the weighted least-squares tilt a Px + b Py
 };
 
@@ -122,18 +156,18 @@ struct OpdSample {
   bool arrived = true;
 };
 
-/// The wavefront against the reference sphere. The beam is launched on the paraxial entrance pupil
-/// plane (paraxial_system with options.stop_surface). The reference sphere is centred on the chief
+/// The wavefront against the reference sphere. The reference sphere is centred on the chief
 /// ray's intercept I with the image plane and passes through the chief ray's intercept E with the
-/// paraxial exit-pupil plane: radius |E − I| (the paraxial distance from exit pupil to image, for
-/// the chief ray). Each ray's optical path runs from the plane wavefront through the chief ray's
-/// launch point (normal to the beam, in the object medium) along its real path — n·t per segment,
-/// t signed, so virtual segments count negatively — to its intersection with the sphere on E's
-/// side. OPD = OPL(ray) − OPL(chief) (so a ray that arrives "late" is positive; this is minus
-/// Welford's W, which measures from the reference sphere to the wavefront). RMS and peak-to-valley
-/// are weighted, over the rays that arrived, after removing the weighted mean (piston) and, with
-/// remove_tilt, the weighted least-squares tilt. Throws InvalidInput for a telecentric entrance or
-/// exit pupil (no finite launch plane or reference sphere) and when the chief ray does not arrive.
+/// beam's paraxial exit-pupil plane: radius |E − I| (the paraxial distance from exit pupil to
+/// image, for the chief ray). Each ray's optical path runs from the beam's reference wavefront
+/// (the plane through the origin normal to a collimated beam, or the object point:
+/// LaunchedRay::path) along its real path — n·t per segment, t signed, so virtual segments count
+/// negatively — to its intersection with the sphere on E's side. OPD = OPL(ray) − OPL(chief) (so a
+/// ray that arrives "late" is positive; this is minus Welford's W, which measures from the
+/// reference sphere to the wavefront). RMS and peak-to-valley are weighted, over the rays that
+/// arrived, after removing the weighted mean (piston) and, with remove_tilt, the weighted
+/// least-squares tilt. Throws InvalidInput for a telecentric exit pupil (no finite reference
+/// sphere) and when the chief ray does not arrive.
 struct WavefrontFigures {
   std::vector<OpdSample> samples;
   int rays = 0;                  ///< rays that arrived
@@ -145,8 +179,7 @@ struct WavefrontFigures {
   double reference_radius = 0;   ///< |E − I| (mm)
 };
 std::ostream& operator<<(std::ostream& os, const WavefrontFigures& w);
-WavefrontFigures wavefront_error(const SequentialLens& lens, double wavelength_um,
-                                 double field_deg, double epd,
+WavefrontFigures wavefront_error(const SequentialLens& lens, const Beam& beam,
                                  const std::vector<PupilPoint>& pupil,
                                  const WavefrontOptions& options = {});
 

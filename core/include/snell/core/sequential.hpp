@@ -11,14 +11,15 @@
 // Even aspheres add Σ A_{2j} r^{2j} (j = 2..8: r⁴ … r¹⁶) to the conic sag; their real-ray
 // intersection is Newton's method from the conic's closed-form root, stopped by a certified test
 // (intersect_surface below, docs/LENSES.md). The paraxial trace gives EFL, BFL, FFL, focal and
-// principal planes, the Petzval sum and, given the stop, the pupils. Pupils are sampled hexapolar,
-// on a square grid, or by Gaussian quadrature (Forbes 1988), with weights.
-//
-// Still the first slices of issue 5: an object at infinity, collimated beams, no ray aiming.
+// principal planes, the Petzval sum and, given the stop, the pupils and the paraxial image of the
+// object. Pupils are sampled hexapolar, on a square grid, or by Gaussian quadrature (Forbes 1988),
+// with weights. How the rays of a field enter the lens (collimated or from an object point, with
+// or without ray aiming) is beam.hpp's; the analyses (spot, focus, fans, OPD) are lens_analysis.hpp's.
 #include <snell/core/medium.hpp>
 #include <snell/core/vec3.hpp>
 
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <span>
 #include <utility>
@@ -64,6 +65,9 @@ std::ostream& operator<<(std::ostream& os, const SurfaceIntersection& h);
 struct SequentialLens {
   Medium object_medium;  ///< the medium before surface 1 (vacuum, n = 1, by default)
   std::vector<SequentialSurface> surfaces;
+  /// From the object plane to surface 1's vertex (mm; the object plane is z = −object_distance,
+  /// negative for a virtual object behind surface 1); infinity for an object at infinity.
+  double object_distance = std::numeric_limits<double>::infinity();
 };
 
 /// Paraxial figures at one wavelength, by a y–nu trace of a ray parallel to the axis (y = 1,
@@ -95,12 +99,25 @@ struct PupilFigures {
   double z_exit = 0, exit_diameter = 0;
   double stop_semi_diameter = 0;  ///< the marginal ray's height at the stop
 };
-struct ParaxialSystem {
-  ParaxialFigures figures;
-  PupilFigures pupils;
+/// The object plane and its paraxial image: with the ray (y, nu) = (d, n) at surface 1 from the
+/// axial object point at distance d (u = 1), [y', n'u'] = [A d + B n, C d + D n] at the last
+/// surface, so the image lies l' = −n' y' / (n'u') behind it, magnified m = n u / (n' u').
+/// An object at infinity images to the rear focus with m = 0.
+struct ConjugateFigures {
+  double z_object = 0;       ///< −object_distance (−inf at infinity)
+  double z_image = 0;        ///< the paraxial image (±inf when the object is in the front focal plane)
+  double magnification = 0;  ///< lateral, image height / object height
 };
-/// Throws snell::InvalidInput as paraxial() does, and for a stop that is not a surface number or
-/// an EPD that is not positive and finite.
+struct ParaxialSystem {
+  ParaxialFigures figures;  ///< afocal: efl, bfl, z_image and ffl infinite, principal planes NaN
+  PupilFigures pupils;
+  ConjugateFigures conjugates;
+  bool afocal = false;  ///< no finite focus (a flat plate, a telescope): paraxial() would throw
+};
+/// Throws snell::InvalidInput for an empty lens, a stop that is not a surface number, an
+/// EPD that is not positive and finite, or an object distance that is NaN. The marginal ray runs
+/// from the axial object point (or at infinity, parallel to the axis) through the entrance
+/// pupil's rim; the stop's paraxial semi-diameter is the same for either.
 ParaxialSystem paraxial_system(const SequentialLens& lens, double wavelength_um, int stop_surface,
                                double epd);
 std::ostream& operator<<(std::ostream& os, const PupilFigures& p);
@@ -159,26 +176,5 @@ std::vector<PupilPoint> square_grid(int n);
 /// weights sum to 1 and Σ w f is the mean of f over the disc). Exact for r^(2k) with k ≤ 2 rings − 1
 /// and, times cos(mθ) or sin(mθ), for 0 < |m| < arms. Throws InvalidInput for rings < 1 or arms < 1.
 std::vector<PupilPoint> gaussian_quadrature(int rings, int arms);
-
-/// Spot figures on a plane, about the centroid and about the chief ray (pupil centre). With
-/// weighted pupils, the centroid and RMS radii are weighted means over the rays that arrived; the
-/// maxima are over the rays with weight > 0.
-struct SpotFigures {
-  int rays = 0;        ///< rays that arrived
-  double centroid_y = 0, chief_y = 0;
-  double rms_centroid = 0, max_centroid = 0;
-  double rms_chief = 0, max_chief = 0;
-};
-
-/// A collimated beam at field angle (degrees, in the y–z plane: direction (0, sin a, cos a))
-/// through the pupil points (Px, Py)·epd/2 of the plane z = 0 (the stop at surface 1, no ray
-/// aiming), onto the plane z = z_plane.
-SpotFigures spot(const SequentialLens& lens, double wavelength_um, double field_deg, double epd,
-                 const std::vector<std::pair<double, double>>& pupil, double z_plane);
-/// The same with weighted pupil points, launched on the plane z = z_pupil (the paraxial entrance
-/// pupil's, from paraxial_system; 0 is surface 1's vertex plane). When the pupil has no (0, 0)
-/// point the chief ray is traced on its own (it does not count in `rays`).
-SpotFigures spot(const SequentialLens& lens, double wavelength_um, double field_deg, double epd,
-                 const std::vector<PupilPoint>& pupil, double z_plane, double z_pupil = 0);
 
 }  // namespace snell

@@ -6,12 +6,14 @@
 // "polynomial_n2" (n² = Σ A λ^p); "AIR" is n = 1 exactly; surfaces with radius_mm (0 or null:
 // flat), conic, thickness_mm, medium_after, semi_diameter_mm, and (snell's extension) aspheric:
 // [A4, A6, … A16], at most 7, added to the conic sag (SequentialSurface::aspheric); wavelength_nm,
-// the entrance-pupil diameter, field angles, the stop surface, an object at infinity. A surface key
+// the entrance-pupil diameter, field angles ("y_deg") or (snell's extension) object heights
+// ("y_mm"), the stop surface, an object at infinity or (snell's extension) at "distance_mm". A surface key
 // that is not one of these is an error (a misspelling must not change the lens); anything else that
 // is wrong or missing throws snell::InvalidInput naming the file and the field.
 //
 // lens_solids() turns a prescription into what the non-sequential tracer traces (core/scene.hpp):
 // each glass between two surfaces becomes one analytic LensShape solid (core/solid.hpp).
+#include <snell/core/beam.hpp>
 #include <snell/core/scene.hpp>
 #include <snell/core/sequential.hpp>
 
@@ -25,7 +27,8 @@ struct LensFile {
   SequentialLens lens;
   double wavelength_um = 0;
   double entrance_pupil_diameter = 0;  ///< mm
-  std::vector<double> field_angles_deg;
+  /// Angles for an object at infinity (lens.object_distance); angles or heights for a finite one.
+  std::vector<Field> fields;
   int stop_surface = 1;
 };
 

@@ -5,9 +5,9 @@
 //
 // The subset read, keyword by keyword, and the keywords skipped as harmless metadata are listed in
 // docs/LENS_FILES.md. In short: STANDARD and EVENASPH surfaces (TYPE, CURV, CONI, PARM, DISZ, GLAS,
-// DIAM, STOP), the object at infinity (DISZ INFINITY on SURF 0), ENPD or FNUM (converted with the
-// paraxial EFL at the primary wavelength), WAVL/WWGT or WAVM with PWAV, YFLN/XFLN field angles with
-// FTYP, UNIT MM. Glasses by snell's catalogue name (snell::material) or as a model glass
+// DIAM, STOP), the object at infinity (DISZ INFINITY on SURF 0) or at a finite distance (its DISZ),
+// ENPD or FNUM (converted with the paraxial EFL at the primary wavelength), WAVL/WWGT or WAVM with
+// PWAV, YFLN/XFLN fields with FTYP 0 (angles) or 1 (object heights), UNIT MM. Glasses by snell's catalogue name (snell::material) or as a model glass
 // `GLAS ___BLANK 1 0 n_d V_d …` (a two-term Cauchy fitted to n_d and V_d, model_glass() below).
 // Files may be ASCII/UTF-8 (with or without a BOM) or UTF-16 (LE or BE, with a BOM, as Zemax
 // writes them; LE without a BOM is recognised too). Anything else — an unknown keyword, a number
