@@ -217,6 +217,14 @@ if(SNELL_BUILD_GEOMETRY)
             -DOUTPUT=${out}/lens_lens.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"efl_mm\":99\\.668130346775[0-9]*,.*\"rays\":1261.*\"name\":\"singlet_nbk7_f100\""
             -P ${run_snell})
+  # A finite object with object heights, three wavelengths and the stop behind the lens, aimed:
+  # the JSON says so and carries the polychromatic figures (the numbers: tests/core/beam_test.cpp).
+  add_test(NAME snell_lens_finite_object_aimed
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens
+            -DARG=${CMAKE_CURRENT_SOURCE_DIR}/data/singlet_finite_object.lens "-DOPTION=--aim;--json"
+            -DOUTPUT=${out}/lens_finite.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"object_height_mm\":20\\.0,\"polychromatic\".*\"object_distance_mm\":300\\.0.*\"ray_aiming\":true"
+            -P ${run_snell})
   add_test(NAME snell_lens_write_lens
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${singlet}
             "-DOPTION=--write-lens;${out}/singlet_from_json.lens" -DOUTPUT=${out}/lens_write_lens.txt
