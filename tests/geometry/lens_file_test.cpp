@@ -76,6 +76,31 @@ TEST(NeutralLens, AsphericCoefficientsAreRead) {
   EXPECT_TRUE(f.lens.surfaces[1].aspheric.empty());
 }
 
+TEST(NeutralLens, AFiniteObjectAndObjectHeightsAreRead) {
+  // snell's extensions: "object": {"distance_mm": D} and "fields": {"y_mm": [...]}; an object at
+  // infinity with heights, both object forms, or both field forms are errors naming the field.
+  const auto text = [](const std::string& object, const std::string& fields) {
+    return R"({"units": "mm", "object": )" + object + R"(, "wavelength_nm": 587.5618,
+      "aperture": {"type": "entrance_pupil_diameter", "value_mm": 10}, "fields": )" + fields + R"(,
+      "stop_surface": 1, "surfaces": [{"radius_mm": 50, "thickness_mm": 5, "medium_after": "AIR"},
+      {"radius_mm": null, "thickness_mm": 90, "medium_after": "AIR"}]})";
+  };
+  const std::string path = ::testing::TempDir() + "finite_lens.json";
+  std::ofstream(path) << text(R"({"distance_mm": 400})", R"({"type": "object_height_mm", "y_mm": [0, 12.5]})");
+  const snell::LensFile f = snell::read_neutral_lens(path);
+  EXPECT_EQ(f.lens.object_distance, 400);
+  EXPECT_EQ(f.fields, (std::vector<snell::Field>{snell::Field::object_height(0), snell::Field::object_height(12.5)}));
+  const auto message = [&](const std::string& object, const std::string& fields) -> std::string {
+    std::ofstream(path) << text(object, fields);
+    try { snell::read_neutral_lens(path); } catch (const snell::InvalidInput& e) { return e.what(); }
+    return "no exception";
+  };
+  EXPECT_NE(message(R"({"at_infinity": true})", R"({"y_mm": [1]})").find(path + ": fields.y_mm: an object at infinity"), std::string::npos);
+  EXPECT_NE(message(R"({"at_infinity": true, "distance_mm": 4})", R"({"y_deg": [1]})").find(path + ": object: give either"), std::string::npos);
+  EXPECT_NE(message(R"({"distance_mm": 4})", R"({"y_deg": [1], "y_mm": [1]})").find(path + ": fields: give either"), std::string::npos);
+  EXPECT_NE(message(R"({"distance_mm": 4})", R"({"type": "angle_deg", "y_mm": [1]})").find(path + ": fields.type \"angle_deg\" does not match"), std::string::npos);
+}
+
 }  // namespace
 
 namespace {
