@@ -92,18 +92,7 @@ Beam::Beam(const SequentialLens& lens, double wavelength_um, Field field, double
       if (!c) return false;
       chief_crossing_ = *c;
       const double tolerance = 1e-12 * system_.pupils.stop_semi_diameter;
-      // Central differences: the Jacobian only steers the iteration; the root is as accurate as
-      // the crossing itself, whatever its error.
-      const double h = 1e-6 * epd_;
-      const auto px = stop_crossing(x + h, y), mx = stop_crossing(x - h, y);
-      const auto py = stop_crossing(x, y + h), my = stop_crossing(x, y - h);
-      if (!px || !mx || !py || !my) return false;
-      const double j00 = (px->x - mx->x) / (2 * h), j01 = (py->x - my->x) / (2 * h);
-      const double j10 = (px->y - mx->y) / (2 * h), j11 = (py->y - my->y) / (2 * h);
-      const double det = j00 * j11 - j01 * j10;
-      if (!(det != 0) || !std::isfinite(det)) return false;
-      inverse_jacobian_[0] = j11 / det, inverse_jacobian_[1] = -j01 / det;
-      inverse_jacobian_[2] = -j10 / det, inverse_jacobian_[3] = j00 / det;
+      if (!inverse_jacobian(x, y, inverse_jacobian_)) return false;
       if (std::hypot(c->x, c->y) <= tolerance) return true;
       x -= inverse_jacobian_[0] * c->x + inverse_jacobian_[1] * c->y;
       y -= inverse_jacobian_[2] * c->x + inverse_jacobian_[3] * c->y;
@@ -146,6 +135,21 @@ std::optional<Vec3d> Beam::stop_crossing(double x, double y) const {
   return hit->point;
 }
 
+bool Beam::inverse_jacobian(double x, double y, double (&inverse)[4]) const {
+  // Central differences: the Jacobian only steers Newton's iteration; the root is as accurate as
+  // the stop crossing itself, whatever the Jacobian's error.
+  const double h = 1e-6 * epd_;
+  const auto px = stop_crossing(x + h, y), mx = stop_crossing(x - h, y);
+  const auto py = stop_crossing(x, y + h), my = stop_crossing(x, y - h);
+  if (!px || !mx || !py || !my) return false;
+  const double j00 = (px->x - mx->x) / (2 * h), j01 = (py->x - my->x) / (2 * h);
+  const double j10 = (px->y - mx->y) / (2 * h), j11 = (py->y - my->y) / (2 * h);
+  const double det = j00 * j11 - j01 * j10;
+  if (!(det != 0) || !std::isfinite(det)) return false;
+  inverse[0] = j11 / det, inverse[1] = -j01 / det, inverse[2] = -j10 / det, inverse[3] = j00 / det;
+  return true;
+}
+
 std::optional<LaunchedRay> Beam::aimed(double px, double py) const {
   const double r_stop = system_.pupils.stop_semi_diameter;
   const double tx = px * r_stop, ty = py * r_stop, tolerance = 1e-12 * r_stop;
@@ -161,16 +165,8 @@ std::optional<LaunchedRay> Beam::aimed(double px, double py) const {
     const double fx = c->x - tx, fy = c->y - ty, residual = std::hypot(fx, fy);
     if (residual <= tolerance) return through_entrance_pupil(x, y);
     if (!(residual < 0.5 * previous)) {
-      const double h = 1e-6 * epd_;
-      const auto a = stop_crossing(x + h, y), b = stop_crossing(x - h, y);
-      const auto e = stop_crossing(x, y + h), f = stop_crossing(x, y - h);
       evaluation += 4;
-      if (!a || !b || !e || !f) return std::nullopt;
-      const double j00 = (a->x - b->x) / (2 * h), j01 = (e->x - f->x) / (2 * h);
-      const double j10 = (a->y - b->y) / (2 * h), j11 = (e->y - f->y) / (2 * h);
-      const double det = j00 * j11 - j01 * j10;
-      if (!(det != 0) || !std::isfinite(det)) return std::nullopt;
-      J[0] = j11 / det, J[1] = -j01 / det, J[2] = -j10 / det, J[3] = j00 / det;
+      if (!inverse_jacobian(x, y, J)) return std::nullopt;
     }
     previous = residual;
     const double sx = J[0] * fx + J[1] * fy, sy = J[2] * fx + J[3] * fy;

@@ -86,6 +86,8 @@ class Beam {
   LaunchedRay through_entrance_pupil(double x, double y) const;  // (x, y) in mm on its plane
   std::optional<Vec3d> stop_crossing(double x, double y) const;
   std::optional<LaunchedRay> aimed(double px, double py) const;
+  /// The inverse of d(stop crossing)/d(entrance-pupil point) at (x, y); false where it is singular.
+  bool inverse_jacobian(double x, double y, double (&inverse)[4]) const;
 
   double wavelength_um_;
   Field field_;
