@@ -1,4 +1,5 @@
-// optimize_lens(): curvatures and conic constants by Levenberg–Marquardt (Ceres), one residual
+// optimize_lens(): curvatures, conic constants, aspheric coefficients and thicknesses by
+// Levenberg–Marquardt (Ceres), one residual
 // pair per pupil ray, Jacobians by automatic differentiation through trace_conic_ray<ceres::Jet>.
 #include <snell/core/error.hpp>
 #include <snell/core/real_ray.hpp>
@@ -40,33 +41,75 @@ LensDesignTermination from_ceres(ceres::TerminationType t) {
 // Stride of the dynamic Jets: derivatives are computed 4 variables per pass.
 constexpr int kJetStride = 4;
 
-double& slot(SequentialSurface& s, LensParameter p) {
-  return p == LensParameter::curvature ? s.curvature : s.conic;
+std::string to_string_of(const LensVariable& v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// 0-based index into the aspheric coefficients of A_order (order 4, 6, …, 16).
+std::size_t aspheric_term(int order) { return static_cast<std::size_t>(order / 2 - 2); }
+
+double& slot(SequentialSurface& s, const LensVariable& v) {
+  switch (v.parameter) {
+    case LensParameter::curvature: return s.curvature;
+    case LensParameter::conic: return s.conic;
+    case LensParameter::thickness: return s.thickness;
+    case LensParameter::aspheric: break;
+  }
+  const std::size_t term = aspheric_term(v.order);
+  if (s.aspheric.size() <= term) s.aspheric.resize(term + 1, 0.0);
+  return s.aspheric[term];
+}
+
+// The variable's value in the start lens (an aspheric coefficient past the end is 0).
+double start_value(const SequentialSurface& s, const LensVariable& v) {
+  if (v.parameter == LensParameter::aspheric) {
+    const std::size_t term = aspheric_term(v.order);
+    return term < s.aspheric.size() ? s.aspheric[term] : 0.0;
+  }
+  SequentialSurface copy = s;
+  return slot(copy, v);
+}
+
+bool same_variable(const LensVariable& a, const LensVariable& b) {
+  return a.surface == b.surface && a.parameter == b.parameter &&
+         (a.parameter != LensParameter::aspheric || a.order == b.order);
 }
 
 void validate(const LensDesignProblem& problem) {
   const auto bad = [](const std::string& what) { throw InvalidInput("optimize_lens: " + what); };
   const SequentialLens& lens = problem.lens;
   if (lens.surfaces.empty()) bad("the lens has no surfaces");
-  conic_surfaces(lens, problem.merit.wavelength_um);  // throws for aspheric terms
+  const int surfaces = static_cast<int>(lens.surfaces.size());
+  for (int i = 0; i < surfaces; ++i)
+    if (lens.surfaces[i].aspheric.size() > 7)
+      bad("lens.surfaces[" + std::to_string(i) + "] (surface " + std::to_string(i + 1) + ") has " +
+          std::to_string(lens.surfaces[i].aspheric.size()) +
+          " aspheric coefficients, at most 7 (A4 … A16)");
   if (problem.variables.empty()) bad("no variables");
   for (std::size_t i = 0; i < problem.variables.size(); ++i) {
     const LensVariable& v = problem.variables[i];
     const std::string name = "variables[" + std::to_string(i) + "]";
-    if (v.surface < 1 || v.surface > static_cast<int>(lens.surfaces.size()))
+    if (v.surface < 1 || v.surface > surfaces)
       bad(name + ".surface = " + std::to_string(v.surface) + " is not a surface of the lens (1.." +
-          std::to_string(lens.surfaces.size()) + ")");
+          std::to_string(surfaces) + ")");
+    if (v.parameter == LensParameter::aspheric && (v.order < 4 || v.order > 16 || v.order % 2 != 0))
+      bad(name + ".order = " + std::to_string(v.order) + " on surface " +
+          std::to_string(v.surface) + " is not an even-asphere power (4, 6, …, 16)");
+    if (v.parameter == LensParameter::thickness && v.surface == surfaces)
+      bad(name + ": the thickness of the last surface (" + std::to_string(v.surface) +
+          ") is not a variable: the image plane is merit.z_image, fixed");
     for (std::size_t j = 0; j < i; ++j)
-      if (problem.variables[j].surface == v.surface && problem.variables[j].parameter == v.parameter)
+      if (same_variable(problem.variables[j], v))
         bad(name + " repeats variables[" + std::to_string(j) + "]");
     if (std::isnan(v.lower) || std::isnan(v.upper) || !(v.lower < v.upper))
-      bad(name + ": bounds [" + number(v.lower) + ", " + number(v.upper) + "] are not an interval");
-    const double start =
-        v.parameter == LensParameter::curvature ? lens.surfaces[v.surface - 1].curvature
-                                                : lens.surfaces[v.surface - 1].conic;
+      bad(name + " (" + to_string_of(v) + "): bounds [" + number(v.lower) + ", " +
+          number(v.upper) + "] are not an interval");
+    const double start = start_value(lens.surfaces[v.surface - 1], v);
     if (!(start >= v.lower && start <= v.upper))
-      bad(name + ": the start " + number(start) + " is outside its bounds [" + number(v.lower) +
-          ", " + number(v.upper) + "]");
+      bad(name + " (" + to_string_of(v) + "): the start " + number(start) +
+          " is outside its bounds [" + number(v.lower) + ", " + number(v.upper) + "]");
   }
   const TransverseMerit& m = problem.merit;
   if (!(m.epd > 0) || !std::isfinite(m.epd)) bad("merit.epd = " + number(m.epd) + " is not positive");
@@ -117,13 +160,16 @@ std::ostream& operator<<(std::ostream& os, LensParameter p) {
   switch (p) {
     case LensParameter::curvature: return os << "curvature";
     case LensParameter::conic: return os << "conic";
+    case LensParameter::aspheric: return os << "aspheric";
+    case LensParameter::thickness: return os << "thickness";
   }
   return os << "LensParameter(" << static_cast<int>(p) << ')';
 }
 
 std::ostream& operator<<(std::ostream& os, const LensVariable& v) {
-  return os << "LensVariable{surface=" << v.surface << ", " << v.parameter << ", [" << v.lower
-            << ", " << v.upper << "]}";
+  os << "LensVariable{surface=" << v.surface << ", " << v.parameter;
+  if (v.parameter == LensParameter::aspheric) os << " A" << v.order;
+  return os << ", [" << v.lower << ", " << v.upper << "]}";
 }
 
 bool LensDesignOptions::IsValid(std::string* error) const {
@@ -177,15 +223,18 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   if (!options.IsValid(&error)) throw InvalidInput("optimize_lens: " + error);
 
   const TransverseMerit& m = problem.merit;
-  const std::vector<ConicSurface<double>> surfaces = conic_surfaces(problem.lens, m.wavelength_um);
-  const double n_object = problem.lens.object_medium.index(m.wavelength_um);
+  // The start, with the aspheric coefficients that are variables padded into existence.
+  SequentialLens start_lens = problem.lens;
   std::vector<LensVariableSlot> slots;
   std::vector<double> x;
   for (const LensVariable& v : problem.variables) {
-    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter});
-    x.push_back(v.parameter == LensParameter::curvature ? surfaces[v.surface - 1].curvature
-                                                        : surfaces[v.surface - 1].conic);
+    double& value = slot(start_lens.surfaces[v.surface - 1], v);
+    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
+                     v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
+    x.push_back(value);
   }
+  const std::vector<ConicSurface<double>> surfaces = conic_surfaces(start_lens, m.wavelength_um);
+  const double n_object = problem.lens.object_medium.index(m.wavelength_um);
   const double a = m.field_deg * std::numbers::pi / 180;
   const Vec3d direction{0, std::sin(a), std::cos(a)};
   const TransverseRayResidual::Ray chief{{0, 0, 0}, direction};
@@ -300,8 +349,9 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     fixed = next;
   }
 
+  design.lens = start_lens;
   for (std::size_t i = 0; i < nv; ++i)
-    slot(design.lens.surfaces[variables[i].surface - 1], variables[i].parameter) = x[i];
+    slot(design.lens.surfaces[variables[i].surface - 1], variables[i]) = x[i];
   s.termination = from_ceres(summary.termination_type);
   s.message = summary.message;
   if (summary.termination_type == ceres::USER_SUCCESS) {

@@ -7,6 +7,7 @@
 #include <snell/design/lens_design.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
+#include <ceres/cost_function.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/jet.h>
@@ -117,7 +118,7 @@ TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   lens.surfaces = {surface(1 / 40.0, -0.7, 6, Medium::constant(1.6)), surface(-1 / 90.0, 2, 80, Medium())};
   const auto sd = snell::conic_surfaces(lens, 0.55);
   std::vector<snell::ConicSurface<J>> sj;
-  for (const auto& s : sd) sj.push_back({J(s.curvature), J(s.conic), s.thickness, s.index_after, 0});
+  for (const auto& s : sd) sj.push_back({J(s.curvature), J(s.conic), J(s.thickness), s.index_after, 0, {}});
   sj[0].curvature = J(sd[0].curvature, 0), sj[1].conic = J(sd[1].conic, 1);
   const auto rd = snell::trace_conic_ray<double>(sd, 1.0, Vec3d{0, 7, 0}, Vec3d{0, 0.05, 1}, 86);
   const auto rj = snell::trace_conic_ray<J>(sj, 1.0, {J(0), J(7), J(0)}, {J(0), J(0.05), J(1)}, 86);
@@ -127,6 +128,106 @@ TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   // so within a few u per operation of the certified double: 1e-13 relative over two surfaces.
   EXPECT_NEAR(rj.point.y.a, rd.point.y, 1e-13 * std::fabs(rd.point.y));
   EXPECT_TRUE(std::isfinite(rj.point.y.v[0]) && std::isfinite(rj.point.y.v[1]));
+}
+
+// A random lens of random_lens's kind whose surfaces carry A4, A6, A8 terms with sags of up to
+// ~0.2 mm at r = 10 mm, either sign (about a third of the surfaces stay plain conics).
+SequentialLens random_aspheric_lens(std::mt19937_64& rng) {
+  SequentialLens lens = random_lens(rng);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (SequentialSurface& s : lens.surfaces) {
+    if (rng() % 3 == 0) continue;
+    s.aspheric = {2e-5 * unit(rng), 2e-7 * unit(rng), 2e-9 * unit(rng)};
+  }
+  return lens;
+}
+
+// trace_conic_ray<double> meets an aspheric surface through intersect_surface itself (the
+// certified Newton of trace_real_ray), so with aspheres too it must be bit-identical (the same
+// 1e-15 bound as for conics, for the same reason).
+TEST(TraceConicRay, AgreesWithTraceRealRayForDoubleAspheres) {
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> height(-9, 9), slope(-0.15, 0.15), z0(-5, 0);
+  int arrived = 0, stopped = 0, identical = 0;
+  for (int lens_case = 0; lens_case < 200; ++lens_case) {
+    const SequentialLens lens = random_aspheric_lens(rng);
+    const auto surfaces = snell::conic_surfaces(lens, 0.5875618);
+    double z_image = 0;
+    for (const auto& s : lens.surfaces) z_image += s.thickness;
+    for (int ray = 0; ray < 50; ++ray) {
+      const Vec3d o{height(rng), height(rng), z0(rng)};
+      const Vec3d d{slope(rng), slope(rng), 1};
+      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
+      const auto got = snell::trace_conic_ray<double>(surfaces, 1.0, o, d, z_image + 10);
+      ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
+      ASSERT_EQ(got.surface, want.surface);
+      if (want.fate != snell::RayFate::arrived) {
+        ++stopped;
+        continue;
+      }
+      ++arrived;
+      identical += got.point == want.point && got.direction == want.direction;
+      const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
+      EXPECT_LE(std::fabs(got.point.x - want.point.x), kTraceAgreement * scale) << got.point;
+      EXPECT_LE(std::fabs(got.point.y - want.point.y), kTraceAgreement * scale) << got.point;
+      EXPECT_LE(std::fabs(got.direction.x - want.direction.x), kTraceAgreement);
+      EXPECT_LE(std::fabs(got.direction.y - want.direction.y), kTraceAgreement);
+    }
+  }
+  std::cout << "aspheres: " << arrived << " rays arrived (" << identical
+            << " bit-identical to trace_real_ray), " << stopped << " stopped\n";
+  EXPECT_GT(arrived, 1000);
+  EXPECT_GT(stopped, 100);
+}
+
+// The Jet trace's values through aspheres: intersect_surface's certified root, then one Newton
+// step in Jets. At a certified root |f(t₀)| ≤ e_f ≈ γ32·Σ|terms of f| ≈ 3.6e-15 × (a few mm), so
+// the end step moves t by ≤ e_f/|f′| ≈ 1e-14 mm; with the generic refraction algebra's few u per
+// operation (1e-13 relative over two surfaces in JetValuesAreTheDoubleTrace) and up to six
+// surfaces and ~100 mm of lever arm to the image plane, the image point agrees to ~1e-13 mm;
+// kJetAsphereAgreement = 1e-11 (relative to max(1 mm, |point|)) leaves two orders of margin and is
+// still 9 orders below what a wrong intersection (a step to the wrong root, a sag term missing)
+// would give.
+constexpr double kJetAsphereAgreement = 1e-11;
+TEST(TraceConicRay, JetValuesThroughAspheresAreTheDoubleTrace) {
+  using J = ceres::Jet<double, 2>;
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> height(-9, 9), slope(-0.15, 0.15);
+  int arrived = 0;
+  double worst = 0;
+  for (int lens_case = 0; lens_case < 100; ++lens_case) {
+    const SequentialLens lens = random_aspheric_lens(rng);
+    const auto sd = snell::conic_surfaces(lens, 0.5875618);
+    std::vector<snell::ConicSurface<J>> sj;
+    for (const auto& s : sd) {
+      snell::ConicSurface<J>& t = sj.emplace_back();
+      t.curvature = J(s.curvature), t.conic = J(s.conic), t.thickness = J(s.thickness, 1);
+      t.index_after = s.index_after, t.semi_diameter = s.semi_diameter;
+      for (std::size_t k = 0; k < s.aspheric.size(); ++k)
+        t.aspheric.push_back(k == 0 ? J(s.aspheric[k], 0) : J(s.aspheric[k]));
+    }
+    double z_image = 0;
+    for (const auto& s : lens.surfaces) z_image += s.thickness;
+    for (int ray = 0; ray < 20; ++ray) {
+      const Vec3d o{height(rng), height(rng), 0};
+      const Vec3d d{slope(rng), slope(rng), 1};
+      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
+      const auto got = snell::trace_conic_ray<J>(sj, 1.0, {J(o.x), J(o.y), J(o.z)},
+                                                 {J(d.x), J(d.y), J(d.z)}, z_image + 10);
+      ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
+      if (want.fate != snell::RayFate::arrived) continue;
+      ++arrived;
+      const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
+      const double error =
+          std::max(std::fabs(got.point.x.a - want.point.x), std::fabs(got.point.y.a - want.point.y));
+      worst = std::max(worst, error / scale);
+      EXPECT_LE(error, kJetAsphereAgreement * scale) << "lens " << lens_case;
+      EXPECT_TRUE(std::isfinite(got.point.y.v[0]) && std::isfinite(got.point.y.v[1]));
+    }
+  }
+  std::cout << "aspheres, Jets: " << arrived << " rays arrived, largest |Jet − double| "
+            << worst << " (relative to max(1 mm, |point|))\n";
+  EXPECT_GT(arrived, 500);
 }
 
 TEST(TraceConicRay, MissAndTotalInternalReflectionAreFates) {
@@ -181,6 +282,69 @@ TEST(TransverseRayResidual, GradientCheckerAgreesWithJets) {
     EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
     EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
     std::cout << "GradientChecker: maximum relative error " << results.maximum_relative_error << '\n';
+  }
+}
+
+// One parameter block x = scale·y: evaluates `inner` at x, the Jacobian with respect to y.
+class ScaledCost final : public ceres::CostFunction {
+ public:
+  ScaledCost(ceres::CostFunction* inner, std::vector<double> scale)
+      : inner_(inner), scale_(std::move(scale)) {
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(scale_.size()));
+    set_num_residuals(inner_->num_residuals());
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    std::vector<double> x(scale_.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = scale_[i] * parameters[0][i];
+    const double* inner_parameters[] = {x.data()};
+    if (!inner_->Evaluate(inner_parameters, residuals, jacobians)) return false;
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      for (int r = 0; r < num_residuals(); ++r)
+        for (std::size_t i = 0; i < x.size(); ++i) jacobians[0][r * x.size() + i] *= scale_[i];
+    return true;
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  std::vector<double> scale_;
+};
+
+// The same check for the new variables: aspheric coefficients (implicit differentiation through
+// one Newton step from intersect_surface's root) and thicknesses (the vertices after the gap
+// move), on a lens with aspheres on both surfaces, an off-axis field and skew rays.
+TEST(TransverseRayResidual, GradientCheckerAgreesForAspheresAndThicknesses) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 8, Medium()),
+                   surface(1 / 80.0, 0, 4, Medium::constant(1.7)),
+                   surface(0, 0, 60, Medium())};
+  lens.surfaces[0].aspheric = {-3e-6, 2e-8};
+  lens.surfaces[1].aspheric = {5e-6};
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::aspheric, 0},
+                                                      {0, LensParameter::aspheric, 1},
+                                                      {1, LensParameter::aspheric, 0},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::thickness},
+                                                      {2, LensParameter::thickness}};
+  const Vec3d d{0, std::sin(0.08), std::cos(0.08)};
+  // Ceres' Ridders differences never step below an absolute 1e-3 (max(√ε,
+  // ridders_relative_initial_step_size)), which would throw A4 ~ 1e-6 far off, so the check is on
+  // x = scale·y with y of order 1 (the Jacobian columns times scale: the same derivative).
+  const std::vector<double> scale = {1e-6, 1e-8, 1e-6, 1, 1, 1};
+  for (const Vec3d& o : {Vec3d{3, 6, 0}, Vec3d{-7, 2, 0}, Vec3d{0, -9, 0}}) {
+    const ScaledCost cost(make_cost(lens, slots, o, d, 85, 0.3), scale);
+    const double x[] = {-3, 2, 5, 6, 8, 4};
+    const double* parameters[] = {x};
+    ceres::NumericDiffOptions numeric;
+    numeric.ridders_relative_initial_step_size = 1e-3;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+    EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
+    std::cout << "GradientChecker, aspheres and thicknesses: maximum relative error "
+              << results.maximum_relative_error << '\n';
   }
 }
 
@@ -465,12 +629,94 @@ TEST(OptimizeLens, BadProblemsThrow) {
   p.merit.epd = 0;
   EXPECT_THROW(snell::optimize_lens(p), snell::InvalidInput);
   p.merit.epd = 20;
-  p.lens.surfaces[0].aspheric = {1e-6};
+  p.lens.surfaces[0].aspheric.assign(8, 0.0);  // more than A4 … A16
   EXPECT_THROW(snell::optimize_lens(p), snell::InvalidInput);
   p.lens.surfaces[0].aspheric.clear();
   snell::LensDesignOptions o;
   o.max_num_iterations = -1;
   EXPECT_THROW(snell::optimize_lens(p, o), snell::InvalidInput);
+}
+
+// Each bad variable throws InvalidInput whose message names the variable and what is wrong.
+TEST(OptimizeLens, BadVariablesThrowNamingWhatAndWhere) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(0, 0, 5, Medium::constant(1.5)), surface(-1 / 50.0, 0, 100, Medium())};
+  p.merit.epd = 20, p.merit.z_image = 105;
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  const auto message = [&](std::vector<snell::LensVariable> v) -> std::string {
+    p.variables = std::move(v);
+    try {
+      snell::optimize_lens(p);
+    } catch (const snell::InvalidInput& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  const auto expect = [](const std::string& m, const std::string& a, const std::string& b) {
+    EXPECT_NE(m.find(a), std::string::npos) << m;
+    EXPECT_NE(m.find(b), std::string::npos) << m;
+  };
+  expect(message({{0, LensParameter::curvature}}), "variables[0].surface = 0", "1..2");
+  expect(message({{3, LensParameter::thickness}}), "variables[0].surface = 3", "1..2");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 18}}),
+         "variables[0].order = 18", "surface 2");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 5}}),
+         "variables[0].order = 5", "surface 2");
+  expect(message({{.surface = 1, .parameter = LensParameter::aspheric}}), "variables[0].order = 0",
+         "surface 1");
+  expect(message({{1, LensParameter::curvature}, {2, LensParameter::thickness}}),
+         "variables[1]", "the thickness of the last surface (2)");
+  expect(message({{1, LensParameter::thickness, 6, 3}}), "variables[0]", "[6, 3] are not an interval");
+  expect(message({{1, LensParameter::thickness, nan, inf}}), "variables[0]", "not an interval");
+  expect(message({{1, LensParameter::thickness, 6, 10}}), "the start 5", "outside its bounds");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 6},
+                  {.surface = 2, .parameter = LensParameter::aspheric, .order = 6}}),
+         "variables[1]", "repeats variables[0]");
+  // A4 and A6 of one surface are two variables, not a repeat.
+  EXPECT_EQ(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 4},
+                     {.surface = 2, .parameter = LensParameter::aspheric, .order = 6}}),
+            "(no exception)");
+}
+
+// A thickness variable alone: the plano-convex lens of oracle (b) with its answer's R and K frozen
+// focuses at f_b behind the curved vertex, so with the image plane fixed at z = 4 + f_b the only
+// zero of the merit is the thickness 4. From 9 mm it must come back to 4 (to 1e-10 relative: the
+// spot is first order in the defocus, ~(NA = 0.1) × Δt, against a rounding floor of ~1e-14 mm).
+// And aspheric variables: oracle (a)'s answer with A4 and A6 started at non-zero values must
+// return them to 0, the ellipsoid being already perfect. A sag error A h⁴ tilts the refracted
+// marginal ray by ≈ (n−1)/n · 4 A h³ and moves its landing point by f times that, ≈ 1.3e5·A4 mm
+// at h = 10 (≈ 2e7·A6 for A h⁶), against the rounding floor ~1e-14 mm: A4 is determined to
+// ~1e-19 and A6 to ~1e-21; the bounds 1e-17 and 1e-19 leave a factor 100.
+TEST(OptimizeLens, ThicknessAndAsphericVariablesRecoverKnownAnswers) {
+  const double n = 1.5, fb = 100;
+  {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(0, 0, 9, Medium::constant(n)), surface(-1 / 50.0, -n * n, fb, Medium())};
+    p.variables = {{1, LensParameter::thickness, 0.5, 50}};
+    p.merit.epd = 20, p.merit.z_image = 4 + fb;
+    const snell::LensDesign d = snell::optimize_lens(p);
+    std::cout << "thickness variable: t = " << d.lens.surfaces[0].thickness << " (want 4)\n  "
+              << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(relative(d.lens.surfaces[0].thickness, 4), 1e-10);
+  }
+  {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(n / ((n - 1) * fb), -1 / (n * n), fb, Medium::constant(n))};
+    p.lens.surfaces[0].aspheric = {3e-6};  // A6 is padded in by the variable
+    p.variables = {{.surface = 1, .parameter = LensParameter::aspheric, .order = 4},
+                   {.surface = 1, .parameter = LensParameter::aspheric, .order = 6}};
+    p.merit.epd = 20, p.merit.z_image = fb;
+    p.lens.surfaces[0].aspheric.push_back(-2e-8);
+    const snell::LensDesign d = snell::optimize_lens(p);
+    const auto& a = d.lens.surfaces[0].aspheric;
+    ASSERT_EQ(a.size(), 2u);
+    std::cout << "aspheric variables: A4 = " << a[0] << ", A6 = " << a[1] << " (want 0)\n  "
+              << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(std::fabs(a[0]), 1e-17);
+    EXPECT_LE(std::fabs(a[1]), 1e-19);
+  }
 }
 
 }  // namespace

@@ -1,15 +1,18 @@
 #pragma once
-// snell/core/real_ray.hpp — a real ray through a sequence of conic surfaces, templated on the
-// scalar so that ceres::Jet flows through it (lens design differentiates the image-plane point
-// with respect to curvatures and conic constants).
+// snell/core/real_ray.hpp — a real ray through a sequence of conic and even-aspheric surfaces,
+// templated on the scalar so that ceres::Jet flows through it (lens design differentiates the
+// image-plane point with respect to curvatures, conic constants, aspheric coefficients and
+// thicknesses).
 //
-// It is trace_real_ray (sequential.hpp) restricted to plain conics (no aspheric terms), written
-// once for any scalar S: the closed-form intersection intersect_conic below, which
-// intersect_surface calls too (one formula for both tracers), the same refraction
-// kernel (snell::refract<S>: certified for double, the same cancellation-free algebra for Jets),
-// and the same conventions (light along +z, surface 1's vertex at z = 0, c > 0 with the centre of
-// curvature at larger z, thickness to the next vertex). For S = double it reproduces
-// trace_real_ray's image point to the last bits (tests/design/lens_design_test.cpp checks 1e-15).
+// It is trace_real_ray (sequential.hpp) written once for any scalar S: conics by the closed-form
+// intersection intersect_conic below, which intersect_surface calls too (one formula for both
+// tracers); even aspheres by intersect_aspheric below (intersect_surface's certified Newton in
+// double, then one Newton step in S from that root, i.e. implicit differentiation); the same
+// refraction kernel (snell::refract<S>: certified for double, the same cancellation-free algebra
+// for Jets), and the same conventions (light along +z, surface 1's vertex at z = 0, c > 0 with
+// the centre of curvature at larger z, thickness to the next vertex). For S = double it
+// reproduces trace_real_ray's image point to the last bits (tests/design/lens_design_test.cpp
+// checks 1e-15), aspheres included (for double intersect_aspheric is intersect_surface).
 //
 // Discrete decisions (hit or miss, which root, vignetted, refracted or TIR) are taken on the
 // values, never on the derivative parts, so a Jet trace branches exactly as the double trace.
@@ -34,14 +37,19 @@
 
 namespace snell {
 
-/// One conic surface of a sequential lens, with its variable shape in S.
+/// One surface of a sequential lens (a conic, plus even-asphere terms when `aspheric` is not
+/// empty), with its variable shape and thickness in S.
 template <class S>
 struct ConicSurface {
   S curvature{};              ///< 1/R in 1/mm
   S conic{};                  ///< k
-  double thickness = 0;       ///< mm to the next vertex (or to the nominal image plane)
+  S thickness{};              ///< mm to the next vertex (or to the nominal image plane)
   double index_after = 1;     ///< refractive index of the gap after the surface
   double semi_diameter = 0;   ///< mm; 0 = unlimited
+  /// A4, A6, …, A16 of r⁴ … r¹⁶ (at most 7), as SequentialSurface::aspheric. Not empty: the
+  /// surface is intersected by intersect_aspheric (below), even when every value is 0 (a Jet
+  /// coefficient at 0 still has a derivative).
+  std::vector<S> aspheric;
 };
 
 /// The end of a ray: on the plane z = z_plane when it arrived, else where it stopped.
@@ -95,21 +103,90 @@ std::optional<ConicHit<S>> intersect_conic(const S& c, const S& conic, const Vec
   return h;
 }
 
-/// The lens's surfaces at one wavelength as conics in double. Throws snell::InvalidInput if a
-/// surface has aspheric terms (they need the Newton intersection of sequential.cpp).
+/// The pieces of an even asphere's sag at ρ = r², in S, by the operations of sequential.cpp's
+/// double sag_terms in the same order: the conic part c ρ / (1 + √D), D = 1 − (1 + k) c² ρ, its
+/// ρ-derivative c / (2 √D), the aspheric part ρ² Σ A_{2j+4} ρ^j and its ρ-derivative (Horner).
+template <class S>
+struct AsphericSag {
+  S conic{}, d_conic{}, aspheric{}, d_aspheric{}, root{};
+};
+/// nullopt where D ≤ 0 (the conic's square root undefined, or its slope infinite).
+template <class S>
+std::optional<AsphericSag<S>> aspheric_sag(const S& c, const S& k, std::span<const S> a,
+                                           const S& rho) {
+  using std::sqrt;
+  const S kk = S(1) + k;
+  const S D = S(1) - kk * c * c * rho;
+  if (!(value_of(D) > 0)) return std::nullopt;
+  AsphericSag<S> t;
+  t.root = sqrt(D);
+  t.conic = c * rho / (S(1) + t.root);
+  t.d_conic = c / (S(2) * t.root);
+  S q(0), dq(0);
+  for (std::size_t i = a.size(); i-- > 0;) {
+    q = q * rho + a[i];
+    dq = dq * rho + S(static_cast<double>(i + 2)) * a[i];
+  }
+  t.aspheric = rho * rho * q;
+  t.d_aspheric = rho * dq;
+  return t;
+}
+
+/// Where a line meets an even asphere, by implicit differentiation: the root is converged in
+/// double by intersect_surface (certified Newton, sequential.hpp) on the values, then, for a
+/// scalar other than double, ONE Newton step t ← t₀ − f(t₀)/f′(t₀) is taken in S from that root,
+/// f(t) = p_z + t d_z − sag(ρ(t)). At t₀ f ≈ 0 in value, so the value moves by at most the
+/// certified bound (~e_f/|f′|), and the step's derivative part is −∂f/∂θ / ∂f/∂t, the implicit
+/// function theorem's dt/dθ, exact (to the rounding of f(t₀), a few u, times f's second
+/// derivatives). For double it is intersect_surface's answer as it is, so trace_conic_ray<double>
+/// stays bit-identical to trace_real_ray. The normal is intersect_surface's:
+/// (x g, y g, −√D), g = c + 2 √D a′(ρ). nullopt when intersect_surface misses or the step fails.
+template <class S>
+std::optional<ConicHit<S>> intersect_aspheric(const S& c, const S& k, std::span<const S> a,
+                                              const Vec3<S>& p, const Vec3<S>& d) {
+  SequentialSurface q;
+  q.curvature = value_of(c), q.conic = value_of(k);
+  q.aspheric.reserve(a.size());
+  for (const S& ai : a) q.aspheric.push_back(value_of(ai));
+  const Vec3d pv(value_of(p.x), value_of(p.y), value_of(p.z));
+  const Vec3d dv(value_of(d.x), value_of(d.y), value_of(d.z));
+  const std::optional<SurfaceIntersection> root = intersect_surface(q, pv, dv);
+  if (!root) return std::nullopt;
+  ConicHit<S> h;
+  if constexpr (std::is_same_v<S, double>) {
+    h.t = root->t, h.point = root->point, h.normal = root->normal;
+    return h;
+  } else {
+    S t(root->t);
+    {
+      const S x = p.x + t * d.x, y = p.y + t * d.y, rho = x * x + y * y;
+      const std::optional<AsphericSag<S>> st = aspheric_sag<S>(c, k, a, rho);
+      if (!st) return std::nullopt;
+      const S f = p.z + t * d.z - st->conic - st->aspheric;
+      const S fp = d.z - (st->d_conic + st->d_aspheric) * S(2) * (x * d.x + y * d.y);
+      if (value_of(fp) == 0) return std::nullopt;
+      t = t - f / fp;
+    }
+    h.t = t;
+    h.point = p + t * d;
+    const std::optional<AsphericSag<S>> at =
+        aspheric_sag<S>(c, k, a, h.point.x * h.point.x + h.point.y * h.point.y);
+    if (!at) return std::nullopt;
+    const S g = c + S(2) * at->root * at->d_aspheric;
+    h.normal = Vec3<S>(h.point.x * g, h.point.y * g, -at->root);
+    return h;
+  }
+}
+
+/// The lens's surfaces at one wavelength in double, aspheric terms included (a surface whose
+/// `aspheric` is empty is a plain conic).
 inline std::vector<ConicSurface<double>> conic_surfaces(const SequentialLens& lens,
                                                         double wavelength_um) {
   std::vector<ConicSurface<double>> out;
   out.reserve(lens.surfaces.size());
-  for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
-    const SequentialSurface& s = lens.surfaces[i];
-    for (const double a : s.aspheric)
-      if (a != 0)
-        throw InvalidInput("conic_surfaces: surface " + std::to_string(i + 1) +
-                           " has aspheric terms; trace it with trace_real_ray");
+  for (const SequentialSurface& s : lens.surfaces)
     out.push_back({s.curvature, s.conic, s.thickness, s.medium_after.index(wavelength_um),
-                   s.semi_diameter});
-  }
+                   s.semi_diameter, s.aspheric});
   return out;
 }
 
@@ -121,12 +198,16 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
   using std::sqrt;
   ConicRay<S> r;
   Vec3<S> o = origin, d = normalized(direction);
-  double n = index_before, z_vertex = 0;
+  double n = index_before;
+  S z_vertex(0);
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const ConicSurface<S>& s = surfaces[i];
     const int number = static_cast<int>(i) + 1;
-    const Vec3<S> p(o.x, o.y, o.z - S(z_vertex));
-    const std::optional<ConicHit<S>> hit = intersect_conic(s.curvature, s.conic, p, d);
+    const Vec3<S> p(o.x, o.y, o.z - z_vertex);
+    const std::optional<ConicHit<S>> hit =
+        s.aspheric.empty()
+            ? intersect_conic(s.curvature, s.conic, p, d)
+            : intersect_aspheric<S>(s.curvature, s.conic, std::span<const S>(s.aspheric), p, d);
     if (!hit) {
       r.fate = RayFate::missed_surface, r.surface = number;
       return r;
@@ -143,7 +224,7 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
       return r;
     }
     d = out.direction;
-    o = Vec3<S>(q.x, q.y, q.z + S(z_vertex));
+    o = Vec3<S>(q.x, q.y, q.z + z_vertex);
     n = s.index_after;
     z_vertex += s.thickness;
   }

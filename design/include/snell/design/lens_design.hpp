@@ -1,8 +1,9 @@
 #pragma once
 // snell/design/lens_design.hpp — bend and aspherise lens surfaces until the rays meet.
 //
-// optimize_lens(problem, options) varies chosen curvatures and conic constants of a sequential
-// lens (every other parameter frozen, each variable optionally bounded) to minimise the
+// optimize_lens(problem, options) varies chosen curvatures, conic constants, even-aspheric
+// coefficients and thicknesses of a sequential lens (every other parameter frozen, each variable
+// optionally bounded) to minimise the
 // transverse ray error on a fixed image plane: one residual pair per ray of a Gaussian-quadrature
 // pupil (Forbes 1988, gaussian_quadrature() in sequential.hpp), each ray's error from the chief
 // ray scaled by √(quadrature weight), so that ½|r|² is half the weighted mean square spot radius.
@@ -20,7 +21,7 @@
 // alone stalls when a bound cuts correlated variables (docs/DESIGN.md).
 //
 //   snell::LensDesignProblem problem;
-//   problem.lens = lens;                                  // surfaces must be plain conics
+//   problem.lens = lens;                                  // conics or even aspheres
 //   problem.variables = {{1, snell::LensParameter::curvature}, {1, snell::LensParameter::conic}};
 //   problem.merit = {.epd = 20, .z_image = 100};
 //   const snell::LensDesign design = snell::optimize_lens(problem);
@@ -28,8 +29,9 @@
 //   std::cout << design.summary.BriefReport() << '\n';
 //
 // Bad input throws snell::InvalidInput naming the field: a variable on a surface that does not
-// exist, twice the same variable, a start outside its bounds, a surface with aspheric terms,
-// options for which IsValid() is false.
+// exist, an aspheric order that is not 4, 6, …, 16, the thickness of the last surface, twice the
+// same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
+// bounds, a surface with more than 7 aspheric coefficients, options for which IsValid() is false.
 #include <snell/core/sequential.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
@@ -40,11 +42,18 @@
 
 namespace snell {
 
+/// One design variable: a parameter of one surface, optionally bounded (everything not listed is
+/// frozen). A thickness is the gap after `surface` to the next vertex, so the last surface's is
+/// not a variable (the merit's image plane is z_image, fixed). An aspheric coefficient is A_order
+/// of r^order, order = 4, 6, …, 16; a surface with fewer coefficients is padded with zeros.
+///   {2, LensParameter::thickness, 1, 10}       // gap after surface 2, in [1, 10] mm
+///   {.surface = 3, .parameter = LensParameter::aspheric, .order = 6}  // A6 of surface 3
 struct LensVariable {
   int surface = 1;  ///< 1-based surface number
   LensParameter parameter = LensParameter::curvature;
   double lower = -std::numeric_limits<double>::infinity();  ///< bounds; ±inf = unbounded
   double upper = std::numeric_limits<double>::infinity();
+  int order = 0;  ///< aspheric only: the power of r, 4, 6, …, 16
 };
 std::ostream& operator<<(std::ostream& os, LensParameter p);
 std::ostream& operator<<(std::ostream& os, const LensVariable& v);
@@ -62,7 +71,7 @@ struct TransverseMerit {
 };
 
 struct LensDesignProblem {
-  SequentialLens lens;                   ///< the start; plain conics (no aspheric terms)
+  SequentialLens lens;                   ///< the start: conics or even aspheres
   std::vector<LensVariable> variables;   ///< everything else is frozen
   TransverseMerit merit;
 };

@@ -1,12 +1,14 @@
 #pragma once
 // snell/design/transverse_ray_residual.hpp — how far one real ray lands from the chief ray on the
-// image plane, as a function of the lens's variable curvatures and conic constants.
+// image plane, as a function of the lens's variable curvatures, conic constants, aspheric
+// coefficients and thicknesses.
 //
 // A residual functor in the form Ceres' DynamicAutoDiffCostFunction expects (operator() over the
 // scalar taking one parameter block, returning false where the residual is undefined), without any
 // dependency on Ceres: it is written against snell::trace_conic_ray<S> (core/real_ray.hpp), so
-// ceres::Jet flows through the closed-form conic intersections and the certified refraction
-// algebra, and the derivative is that of the real-ray trace itself.
+// ceres::Jet flows through the closed-form conic intersections, the one-Newton-step aspheric
+// intersections (implicit differentiation) and the certified refraction algebra, and the
+// derivative is that of the real-ray trace itself.
 //
 //   auto* cost = new ceres::DynamicAutoDiffCostFunction<snell::TransverseRayResidual>(
 //       new snell::TransverseRayResidual(surfaces, n_object, variables, ray, chief, z, weight));
@@ -31,13 +33,16 @@
 
 namespace snell {
 
-/// Which shape parameter of a surface a design variable is.
-enum class LensParameter { curvature, conic };
+/// Which parameter of a surface a design variable is: its curvature, conic constant, one
+/// even-aspheric coefficient, or its thickness (the axial gap to the next vertex).
+enum class LensParameter { curvature, conic, aspheric, thickness };
 
-/// A variable's place: surface (0-based index into the surfaces) and parameter.
+/// A variable's place: surface (0-based index into the surfaces), parameter, and for an aspheric
+/// coefficient its index into ConicSurface::aspheric (0 is A4, 6 is A16), which must exist.
 struct LensVariableSlot {
   std::size_t surface = 0;
   LensParameter parameter = LensParameter::curvature;
+  std::size_t term = 0;
 };
 
 class TransverseRayResidual {
@@ -63,13 +68,22 @@ class TransverseRayResidual {
   bool operator()(const S* const* parameters, S* residual) const {
     std::vector<ConicSurface<S>> s;
     s.reserve(surfaces_.size());
-    for (const ConicSurface<double>& b : surfaces_)
-      s.push_back({S(b.curvature), S(b.conic), b.thickness, b.index_after, b.semi_diameter});
+    for (const ConicSurface<double>& b : surfaces_) {
+      ConicSurface<S>& t = s.emplace_back();
+      t.curvature = S(b.curvature), t.conic = S(b.conic), t.thickness = S(b.thickness);
+      t.index_after = b.index_after, t.semi_diameter = b.semi_diameter;
+      for (const double a : b.aspheric) t.aspheric.push_back(S(a));
+    }
     for (std::size_t i = 0; i < variables_.size(); ++i) {
       const S& v = parameters[0][i];
       if (!std::isfinite(value_of(v))) return false;
       ConicSurface<S>& target = s[variables_[i].surface];
-      (variables_[i].parameter == LensParameter::curvature ? target.curvature : target.conic) = v;
+      switch (variables_[i].parameter) {
+        case LensParameter::curvature: target.curvature = v; break;
+        case LensParameter::conic: target.conic = v; break;
+        case LensParameter::thickness: target.thickness = v; break;
+        case LensParameter::aspheric: target.aspheric[variables_[i].term] = v; break;
+      }
     }
     const auto point = [&](const Ray& r, Vec3<S>& out) {
       const ConicRay<S> traced = trace_conic_ray<S>(
