@@ -599,6 +599,100 @@ TEST(OptimizeLens, RandomStartsConverge) {
   }
 }
 
+// (c) The aplanatic points of a sphere. A sphere of radius ρ between glass (n, inside) and air
+// images a point inside the glass at distance ρ/n from its centre — on the side away from the
+// vertex the light leaves through — perfectly, to all orders (spherical aberration zero, the sine
+// condition holds), to the virtual point at distance n ρ from the centre on the same side
+// (Born & Wolf §4.2.3; Welford, Aberrations of Optical Systems §5.4: from the vertex
+// L = R (n + n′)/n, L′ = R (n + n′)/n′, here n′ = 1). The merit is collimated, so the point source
+// inside the glass is made by oracle (a)'s answer in front: the ellipsoid R1 = 10, K = −1/n²
+// focuses the axial beam perfectly at f′ = n R1/(n − 1) = 30 mm, and the rays diverge from there
+// (a cone of 18°) to surface 2, the sphere R2 = −ρ = −10 (convex to the image) at z = t, its centre
+// at t − ρ. The image plane is fixed at the virtual aplanatic image z_I = f′ − ρ (n − 1/n).
+// Variables: t (surface 1's thickness: where the object point sits in the sphere) and K2 (the
+// shape of surface 2). Zero spot at z_I needs the paraxial image there, f′ = t − ρ − ρ/n, so
+// t = f′ + ρ (1 + 1/n) = 46.667, and no spherical aberration at any order, which for these
+// conjugates the sphere gives: K2 = 0 (the Cartesian oval of the aplanatic pair is the sphere
+// itself). Both are found from generic starts; the paraxial condition alone fixes neither K2 nor,
+// with K2 ≠ 0, a zero spot. (Curvature and thickness together, z_I fixed, make a curved
+// Rosenbrock-like valley — the paraxial focus — along which Levenberg–Marquardt crawls: 2 of 100
+// random starts converged within 50 iterations; docs/DESIGN.md.)
+struct AplanaticOracle {
+  double n = 1.5, r1 = 10, f = 30, rho = 10;
+  double z_image() const { return f - rho * (n - 1 / n); }
+  double thickness() const { return f + rho * (1 + 1 / n); }
+  snell::LensDesignProblem problem(double t, double k2) const {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(1 / r1, -1 / (n * n), t, Medium::constant(n)),
+                       surface(-1 / rho, k2, 0, Medium())};
+    p.variables = {{1, LensParameter::thickness}, {2, LensParameter::conic}};
+    p.merit.epd = 20, p.merit.z_image = z_image();
+    return p;
+  }
+};
+// Converged: t to 1e-8 relative and |K2| ≤ 1e-8 (the issue's), RMS spot ≤ 1e-9 f′ (f′ = 30 mm,
+// the front surface's focal length, the system's scale) within 50 iterations. Achievable: the
+// spot is first order in Δt (defocus, ~NA·Δt ≈ 0.3 Δt) and ~1e-2 mm per unit K2, against the
+// ~1e-14 mm rounding floor, so t is determined to ~1e-15 relative and K2 to ~1e-12.
+constexpr double kAplanaticRelativeTolerance = 1e-8;
+
+TEST(OptimizeLens, OracleAplanaticSphere) {
+  const AplanaticOracle o;
+  for (const auto& [t, k2] : {std::pair{40.0, 0.5}, std::pair{58.0, -1.0}, std::pair{35.0, -0.5}}) {
+    const snell::LensDesign d = snell::optimize_lens(o.problem(t, k2));
+    const double got_t = d.lens.surfaces[0].thickness, got_k = d.lens.surfaces[1].conic;
+    std::cout << "oracle (c), start t = " << t << ", K2 = " << k2 << ": t = " << got_t << " (want "
+              << o.thickness() << "), K2 = " << got_k << " (want 0), |dt|/t = "
+              << relative(got_t, o.thickness()) << "\n  " << d.summary << '\n';
+    expect_converged(d, o.f);
+    EXPECT_LE(relative(got_t, o.thickness()), kAplanaticRelativeTolerance);
+    EXPECT_LE(std::fabs(got_k), kConicTolerance);
+    EXPECT_EQ(d.lens.surfaces[1].curvature, -1 / o.rho);  // frozen
+  }
+}
+
+// 100 random starts: t uniform in [31, 41] ∪ [52, 62] mm (the object point 1–11 mm from the answer
+// 46.667 either way; beyond 62 the marginal rays miss the sphere), K2 uniform in ±[0.2, 1],
+// redrawn until every pupil ray can be traced.
+TEST(OptimizeLens, OracleAplanaticSphereFromRandomStarts) {
+  const AplanaticOracle o;
+  std::mt19937_64 rng(63);
+  std::uniform_real_distribution<double> offset(1, 11), conic(0.2, 1);
+  std::bernoulli_distribution sign(0.5);
+  int converged = 0, tried = 0, worst_iterations = 0;
+  double worst_time = 0, total_time = 0, total_iterations = 0, worst_dt = 0, worst_k = 0;
+  while (tried < 100) {
+    const double t = o.thickness() + (sign(rng) ? 1 : -1) * offset(rng);
+    const double k2 = (sign(rng) ? 1 : -1) * conic(rng);
+    const snell::LensDesign d = snell::optimize_lens(o.problem(t, k2));
+    if (d.summary.termination == snell::LensDesignTermination::failure && d.summary.initial_cost == 0)
+      continue;
+    ++tried;
+    const double dt = relative(d.lens.surfaces[0].thickness, o.thickness());
+    const double dk = std::fabs(d.lens.surfaces[1].conic);
+    const bool ok = d.summary.IsSolutionUsable() && d.summary.iterations <= kMaxIterations &&
+                    dt <= kAplanaticRelativeTolerance && dk <= kConicTolerance &&
+                    d.summary.final_rms <= kRmsSpotPerFocal * o.f;
+    converged += ok;
+    if (ok) {
+      worst_iterations = std::max(worst_iterations, d.summary.iterations);
+      worst_dt = std::max(worst_dt, dt), worst_k = std::max(worst_k, dk);
+    } else {
+      std::cout << "oracle (c) start t = " << t << ", K2 = " << k2 << ": t -> "
+                << d.lens.surfaces[0].thickness << ", K2 -> " << d.lens.surfaces[1].conic
+                << "\n  " << d.summary << '\n';
+    }
+    worst_time = std::max(worst_time, d.summary.total_time_in_seconds);
+    total_time += d.summary.total_time_in_seconds;
+    total_iterations += d.summary.iterations;
+  }
+  std::cout << "oracle (c): " << converged << " of " << tried << " random starts converged; "
+            << "iterations mean " << total_iterations / tried << ", worst " << worst_iterations
+            << "; worst |dt|/t " << worst_dt << ", worst |K2| " << worst_k << "; mean run "
+            << 1e3 * total_time / tried << " ms, slowest " << 1e3 * worst_time << " ms\n";
+  EXPECT_GE(converged, 95);
+}
+
 // ---------------------------------------------------------------------------------------------
 // validation
 
