@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -115,6 +116,19 @@ void validate(const LensDesignProblem& problem) {
   if (!(m.epd > 0) || !std::isfinite(m.epd)) bad("merit.epd = " + number(m.epd) + " is not positive");
   if (!std::isfinite(m.z_image)) bad("merit.z_image = " + number(m.z_image) + " is not finite");
   if (!(std::fabs(m.field_deg) < 90)) bad("merit.field_deg = " + number(m.field_deg) + " is not in (-90, 90)");
+  if (!(m.weight >= 0) || !std::isfinite(m.weight))
+    bad("merit.weight = " + number(m.weight) + " is not a non-negative finite number");
+  for (std::size_t i = 0; i < problem.operands.size(); ++i) {
+    const LensOperand& o = problem.operands[i];
+    const std::string name = "operands[" + std::to_string(i) + "]";
+    if (!std::isfinite(o.target)) bad(name + ".target = " + number(o.target) + " is not finite");
+    if (o.quantity == ParaxialQuantity::efl && o.target == 0)
+      bad(name + ": an EFL target of 0 (infinite power)");
+    if (!(o.weight > 0) || !std::isfinite(o.weight))
+      bad(name + ".weight = " + number(o.weight) + " is not positive and finite");
+  }
+  if (m.weight == 0 && problem.operands.empty())
+    bad("nothing to minimise: merit.weight = 0 and no operands");
   if (m.rings < 1 || m.arms < 1)
     bad("merit.rings = " + std::to_string(m.rings) + ", merit.arms = " + std::to_string(m.arms) +
         ": both must be at least 1");
@@ -164,6 +178,14 @@ std::ostream& operator<<(std::ostream& os, LensParameter p) {
     case LensParameter::thickness: return os << "thickness";
   }
   return os << "LensParameter(" << static_cast<int>(p) << ')';
+}
+
+std::ostream& operator<<(std::ostream& os, ParaxialQuantity q) {
+  switch (q) {
+    case ParaxialQuantity::efl: return os << "efl";
+    case ParaxialQuantity::seidel_spherical: return os << "seidel_spherical";
+  }
+  return os << "ParaxialQuantity(" << static_cast<int>(q) << ')';
 }
 
 std::ostream& operator<<(std::ostream& os, const LensVariable& v) {
@@ -245,16 +267,29 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   const std::size_t nv = x.size();
   // One Ceres problem over the variables, with the variables in `fixed` held constant (a
   // SubsetManifold) and the others' bounds given to Ceres.
-  const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed) {
-    for (const PupilPoint& pp : pupil) {
-      using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
-      auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
-                                                      {{pp.x * h, pp.y * h, 0}, direction}, chief,
-                                                      m.z_image, pp.weight));
-      cost->AddParameterBlock(static_cast<int>(nv));
-      cost->SetNumResiduals(TransverseRayResidual::num_residuals);
-      target.AddResidualBlock(cost, nullptr, x.data());
-    }
+  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed,
+                         bool rays_only = false) {
+    if (m.weight > 0)
+      for (const PupilPoint& pp : pupil) {
+        using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
+        auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
+                                                        {{pp.x * h, pp.y * h, 0}, direction},
+                                                        chief, m.z_image, pp.weight * ray_weight));
+        cost->AddParameterBlock(static_cast<int>(nv));
+        cost->SetNumResiduals(TransverseRayResidual::num_residuals);
+        target.AddResidualBlock(cost, nullptr, x.data());
+      }
+    if (!rays_only)
+      for (const LensOperand& o : problem.operands) {
+        using Cost = ceres::DynamicAutoDiffCostFunction<ParaxialOperandResidual, kJetStride>;
+        auto* cost = new Cost(new ParaxialOperandResidual(surfaces, n_object, slots, o.quantity,
+                                                          o.target, o.weight, h));
+        cost->AddParameterBlock(static_cast<int>(nv));
+        cost->SetNumResiduals(ParaxialOperandResidual::num_residuals);
+        target.AddResidualBlock(cost, nullptr, x.data());
+      }
+    if (target.NumResidualBlocks() == 0) return;
     std::vector<int> constant;
     for (std::size_t i = 0; i < nv; ++i)
       if (fixed[i]) constant.push_back(static_cast<int>(i));
@@ -274,7 +309,17 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   LensDesign design;
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
-  s.rays = static_cast<int>(pupil.size());
+  s.rays = m.weight > 0 ? static_cast<int>(pupil.size()) : 0;
+  // The ray part of the cost at x, as an RMS spot radius (0 without rays).
+  const auto ray_rms = [&]() {
+    if (m.weight == 0) return 0.0;
+    ceres::Problem rays;
+    build(rays, std::vector<bool>(nv, false), true);
+    double cost = 0;
+    if (!rays.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+      return std::numeric_limits<double>::quiet_NaN();
+    return std::sqrt(2 * std::max(cost, 0.0) / ray_weight);
+  };
   {
     ceres::Problem start;
     build(start, std::vector<bool>(nv, false));
@@ -283,10 +328,12 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
                         nullptr)) {
       s.termination = LensDesignTermination::failure;
       s.message =
-          "at the start a pupil ray misses a surface, is vignetted or totally internally reflected";
+          "at the start a pupil ray misses a surface, is vignetted or totally internally "
+          "reflected, or a paraxial operand is undefined (afocal)";
       return design;
     }
     s.initial_cost = initial_cost;
+    s.initial_rms = ray_rms();
   }
 
   ceres::Solver::Options solver_options;
@@ -361,9 +408,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     s.message = "stopped on an active bound with the iteration or active-set budget spent";
   }
   s.final_cost = summary.final_cost;
-  // The quadrature weights sum to 1, so 2·cost is the weighted mean square radius.
-  s.initial_rms = std::sqrt(2 * std::max(s.initial_cost, 0.0));
-  s.final_rms = std::sqrt(2 * std::max(s.final_cost, 0.0));
+  // The quadrature weights sum to 1, so 2·(ray cost)/weight² is the weighted mean square radius.
+  s.final_rms = ray_rms();
   return design;
 }
 

@@ -5,6 +5,7 @@
 #include <snell/core/real_ray.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/design/lens_design.hpp>
+#include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
 #include <ceres/cost_function.h>
@@ -694,6 +695,164 @@ TEST(OptimizeLens, OracleAplanaticSphereFromRandomStarts) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Paraxial operands: EFL and Seidel's S_I
+
+// S_I's conic term is checked by the surfaces that have no spherical aberration at any order:
+// oracle (a)'s ellipsoid and (b)'s hyperboloid give S_I = 0; the sphere term alone is the sum
+// h⁴c³(n−1)/n² ≈ 1e-3 mm for (a), so the cancellation leaves ~u·1e-3; the bound 1e-17 mm is 100 u
+// of that term and 14 orders below the sphere's S_I. EFL: paraxial()'s, to the last bits (the
+// same y–nu operations), here 1e-15 relative.
+TEST(ParaxialOperands, SeidelSphericalVanishesForTheCartesianConicsAndEflIsParaxials) {
+  const double n = 1.5;
+  SequentialLens a;
+  a.surfaces = {surface(n / ((n - 1) * 100), -1 / (n * n), 100, Medium::constant(n))};
+  SequentialLens b;
+  b.surfaces = {surface(0, 0, 5, Medium::constant(n)), surface(-1 / 50.0, -n * n, 100, Medium())};
+  for (const SequentialLens* lens : {&a, &b}) {
+    const auto s = snell::conic_surfaces(*lens, 0.5875618);
+    const double si = snell::seidel_spherical<double>(s, 1.0, 10);
+    auto sphere = s;
+    for (auto& x : sphere) x.conic = 0;
+    const double si_sphere = snell::seidel_spherical<double>(sphere, 1.0, 10);
+    std::cout << "S_I = " << si << " mm (the same surfaces as spheres: " << si_sphere << ")\n";
+    EXPECT_LE(std::fabs(si), 1e-17);
+    EXPECT_GT(si_sphere, 1e-4);  // the sphere is under-corrected: S_I > 0
+    EXPECT_LE(relative(1 / snell::paraxial_power<double>(s, 1.0), snell::paraxial(*lens, 0.5875618).efl), 1e-15);
+  }
+}
+
+TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 70, Medium())};
+  lens.surfaces[1].aspheric = {2e-6};
+  const auto surfaces = snell::conic_surfaces(lens, 0.55);
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
+                                                      {0, LensParameter::conic},
+                                                      {1, LensParameter::curvature},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::aspheric, 0}};
+  using PCost = ceres::DynamicAutoDiffCostFunction<snell::ParaxialOperandResidual, 4>;
+  for (const auto quantity : {snell::ParaxialQuantity::efl, snell::ParaxialQuantity::seidel_spherical}) {
+    auto* inner = new PCost(new snell::ParaxialOperandResidual(surfaces, 1.0, slots, quantity, 80, 1, 10));
+    inner->AddParameterBlock(static_cast<int>(slots.size()));
+    inner->SetNumResiduals(1);
+    const ScaledCost cost(inner, {0.01, 1, 0.01, 1, 1e-6});
+    const double x[] = {100 / 45.0, -0.5, -100 / 120.0, 6, 2};
+    const double* parameters[] = {x};
+    ceres::NumericDiffOptions numeric;
+    numeric.ridders_relative_initial_step_size = 1e-3;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+    std::cout << "GradientChecker, " << quantity << ": maximum relative error "
+              << results.maximum_relative_error << '\n';
+  }
+}
+
+// (d) The best-form thin singlet under Seidel's spherical aberration: a thin lens in air, object
+// at infinity, stop at the lens, has S_I = (h⁴φ³/4)[(n/(n−1))² + (n+2)/(n(n−1)²)(q − q*)² − n/(n+2)]
+// (Welford §7.5; conjugate factor −1), least at the shape factor q = (c1 + c2)/(c1 − c2) =
+// q* = 2(n² − 1)/(n + 2); n = 1.5: q* = 5/7, R1 = 7f/12 = 58.33, R2 = −3.5 f = −350 for f = 100.
+// S_I > 0 for every shape (a singlet cannot be corrected), so minimising S_I² is minimising S_I.
+// The merit is paraxial only (merit.weight = 0): the S_I operand (target 0) and the EFL operand,
+// target f, weight 100/mm. The EFL is then off by S_I ∂S_I/∂φ /(w² f²) ≈ 0.021 × 6.4 / 1e8 ≈ 1.4e-9
+// mm (1.4e-11 relative), and the thin lens's q* does not depend on φ, so q is not moved by it.
+// How well q can be found: the merit has a non-zero minimum, S_I = S0 + ½ S″ Δq², so the cost
+// S_I² changes by 2 S″/(2 S0) Δq² relative, and Levenberg–Marquardt, accepting steps by the cost
+// falling, cannot tell Δq apart once that is below the cost's rounding (a few u, ~1e-15): with
+// S0/S″ = [(n/(n−1))² − n/(n+2)] / [2 (n+2)/(n(n−1)²)] = 0.46 (in q), Δq ≳ √(1e-15 · 0.46) ≈ 2e-8,
+// 3e-8 relative to q*. So the 1e-8 is below what this merit resolves (73 of 100 random
+// starts land within it); the test's bound is kBestFormTolerance = 1e-7, 3× that floor. (Ceres'
+// function_tolerance is set to 0 here: the default 1e-14 stops at Δq ~ 1e-7 already.)
+// Thickness 0 makes the lens thin exactly; at t = 1e-6 f the optimum is measured 4.3e-7 relative
+// off q* (first order in t/f, as the thick lens's S_I is: ~0.43 t/f), so t ≲ 2e-8 f would keep
+// that shift under 1e-8; the t = 1e-6 f run is checked at 1e-6 (the measured shift plus the
+// floor), the t = 0 runs at kBestFormTolerance.
+constexpr double kBestFormTolerance = 1e-7;
+struct BestFormOracle {
+  double n = 1.5, f = 100, h = 10;
+  double q() const { return 2 * (n * n - 1) / (n + 2); }
+  snell::LensDesignOptions options() const {
+    snell::LensDesignOptions opt;
+    opt.function_tolerance = 0;
+    return opt;
+  }
+  snell::LensDesignProblem problem(double c1, double c2, double t) const {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(c1, 0, t, Medium::constant(n)), surface(c2, 0, f, Medium())};
+    p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
+    p.merit.epd = 2 * h, p.merit.weight = 0;
+    p.operands = {{snell::ParaxialQuantity::efl, f, 100}, {snell::ParaxialQuantity::seidel_spherical}};
+    return p;
+  }
+};
+double shape_factor(const SequentialLens& lens) {
+  const double c1 = lens.surfaces[0].curvature, c2 = lens.surfaces[1].curvature;
+  return (c1 + c2) / (c1 - c2);
+}
+
+TEST(OptimizeLens, OracleBestFormSingletSeidel) {
+  const BestFormOracle o;
+  for (const double t : {0.0, 1e-6 * o.f}) {
+    for (const auto& [c1, c2] : {std::pair{1 / 200.0, 0.0}, std::pair{0.0, -1 / 200.0},
+                                 std::pair{1 / 50.0, 1 / 100.0}}) {
+      const snell::LensDesign d = snell::optimize_lens(o.problem(c1, c2, t), o.options());
+      const double q = shape_factor(d.lens), efl = snell::paraxial(d.lens, 0.5875618).efl;
+      std::cout << "oracle (d), t = " << t << ", start c1 = " << c1 << ", c2 = " << c2
+                << ": q = " << q << " (want " << o.q() << "), |dq|/q = " << relative(q, o.q())
+                << ", R1 = " << 1 / d.lens.surfaces[0].curvature << ", R2 = "
+                << 1 / d.lens.surfaces[1].curvature << ", |dEFL|/f = " << relative(efl, o.f)
+                << "\n  " << d.summary << '\n';
+      EXPECT_TRUE(d.summary.IsSolutionUsable()) << d.summary;
+      EXPECT_LE(d.summary.iterations, kMaxIterations);
+      EXPECT_LE(relative(q, o.q()), t == 0 ? kBestFormTolerance : 1e-6);
+      EXPECT_LE(relative(efl, o.f), 1e-10);
+    }
+  }
+}
+
+// 100 random starts: c1, c2 each flat (1 in 5) or a sphere of |R| log-uniform in [0.3 f, 20 f],
+// either sign (any power, including negative and afocal-near), thickness 0.
+TEST(OptimizeLens, OracleBestFormSingletFromRandomStarts) {
+  const BestFormOracle o;
+  std::mt19937_64 rng(64);
+  std::uniform_real_distribution<double> log_r(std::log(0.3 * o.f), std::log(20 * o.f));
+  std::bernoulli_distribution sign(0.5), flat(0.2);
+  const auto draw = [&] { return flat(rng) ? 0.0 : (sign(rng) ? 1 : -1) * std::exp(-log_r(rng)); };
+  int converged = 0, tried = 0, worst_iterations = 0, within_1e8 = 0;
+  double total_time = 0, worst_time = 0, total_iterations = 0, worst_dq = 0;
+  while (tried < 100) {
+    const double c1 = draw(), c2 = draw();
+    if (c1 == c2) continue;  // afocal: the shape factor is undefined
+    const snell::LensDesign d = snell::optimize_lens(o.problem(c1, c2, 0), o.options());
+    ++tried;
+    const double dq = relative(shape_factor(d.lens), o.q());
+    const bool ok = d.summary.IsSolutionUsable() && d.summary.iterations <= kMaxIterations &&
+                    dq <= kBestFormTolerance &&
+                    relative(snell::paraxial(d.lens, 0.5875618).efl, o.f) <= 1e-10;
+    converged += ok;
+    within_1e8 += ok && dq <= 1e-8;
+    if (ok) {
+      worst_iterations = std::max(worst_iterations, d.summary.iterations);
+      worst_dq = std::max(worst_dq, dq);
+    } else {
+      std::cout << "oracle (d) start c1 = " << c1 << ", c2 = " << c2 << ": q -> "
+                << shape_factor(d.lens) << "\n  " << d.summary << '\n';
+    }
+    total_time += d.summary.total_time_in_seconds;
+    worst_time = std::max(worst_time, d.summary.total_time_in_seconds);
+    total_iterations += d.summary.iterations;
+  }
+  std::cout << "oracle (d): " << converged << " of " << tried << " random starts converged; "
+            << "iterations mean " << total_iterations / tried << ", worst " << worst_iterations
+            << "; worst |dq|/q " << worst_dq << " (" << within_1e8 << " within 1e-8); mean run " << 1e3 * total_time / tried
+            << " ms, slowest " << 1e3 * worst_time << " ms\n";
+  EXPECT_GE(converged, 95);
+}
+
+// ---------------------------------------------------------------------------------------------
 // validation
 
 TEST(LensDesignOptions, IsValidNamesTheField) {
@@ -770,6 +929,32 @@ TEST(OptimizeLens, BadVariablesThrowNamingWhatAndWhere) {
   EXPECT_EQ(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 4},
                      {.surface = 2, .parameter = LensParameter::aspheric, .order = 6}}),
             "(no exception)");
+}
+
+TEST(OptimizeLens, BadOperandsThrowNamingThem) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, Medium::constant(1.5)), surface(-1 / 50.0, 0, 100, Medium())};
+  p.merit.epd = 20, p.merit.z_image = 105;
+  p.variables = {{1, LensParameter::curvature}};
+  const auto message = [&]() -> std::string {
+    try {
+      snell::optimize_lens(p);
+    } catch (const snell::InvalidInput& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  p.operands = {{snell::ParaxialQuantity::efl, 0}};
+  EXPECT_NE(message().find("operands[0]: an EFL target of 0"), std::string::npos) << message();
+  p.operands = {{snell::ParaxialQuantity::efl, 100}, {snell::ParaxialQuantity::seidel_spherical, 0, std::nan("")}};
+  EXPECT_NE(message().find("operands[1].weight = nan"), std::string::npos) << message();
+  p.operands = {{snell::ParaxialQuantity::seidel_spherical, std::numeric_limits<double>::infinity()}};
+  EXPECT_NE(message().find("operands[0].target = inf"), std::string::npos) << message();
+  p.operands.clear();
+  p.merit.weight = 0;
+  EXPECT_NE(message().find("nothing to minimise"), std::string::npos) << message();
+  p.merit.weight = -1;
+  EXPECT_NE(message().find("merit.weight = -1"), std::string::npos) << message();
 }
 
 // A thickness variable alone: the plano-convex lens of oracle (b) with its answer's R and K frozen

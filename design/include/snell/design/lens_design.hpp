@@ -33,6 +33,7 @@
 // same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
 // bounds, a surface with more than 7 aspheric coefficients, options for which IsValid() is false.
 #include <snell/core/sequential.hpp>
+#include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
 #include <iosfwd>
@@ -68,12 +69,29 @@ struct TransverseMerit {
   double field_deg = 0;
   int rings = 4;  ///< Gaussian quadrature: exact for r^(2k) up to k = 2 rings − 1
   int arms = 6;
+  /// Multiplies every ray residual (the ray part of the cost is weight² × ½ the mean square spot
+  /// radius); 0 = no ray merit, no rays traced (a purely paraxial merit: operands only).
+  double weight = 1;
 };
+
+/// A paraxial operand (paraxial_residual.hpp), from the y–nu trace at merit.wavelength_um: the EFL
+/// (mm), residual weight · target · (1 − target/EFL) ≈ weight · (EFL − target), smooth through
+/// the afocal; or Seidel's S_I (mm) for the marginal ray of height merit.epd / 2 from an object at
+/// infinity (stop at surface 1), residual weight · (S_I − target).
+///   {ParaxialQuantity::efl, 100, 1e3}   // EFL = 100 mm, as a stiff target
+///   {ParaxialQuantity::seidel_spherical}  // minimise S_I² (target 0)
+struct LensOperand {
+  ParaxialQuantity quantity = ParaxialQuantity::efl;
+  double target = 0;
+  double weight = 1;
+};
+std::ostream& operator<<(std::ostream& os, ParaxialQuantity q);
 
 struct LensDesignProblem {
   SequentialLens lens;                   ///< the start: conics or even aspheres
   std::vector<LensVariable> variables;   ///< everything else is frozen
   TransverseMerit merit;
+  std::vector<LensOperand> operands;     ///< added to the ray merit (or alone, merit.weight = 0)
 };
 
 struct LensDesignOptions {
@@ -104,11 +122,13 @@ struct LensDesignSummary {
   LensDesignTermination termination = LensDesignTermination::failure;
   std::string message;        ///< why the solver stopped, in words
   int iterations = 0;         ///< successful and unsuccessful steps, as Ceres counts them
-  int rays = 0;               ///< pupil rays (residual pairs)
+  int rays = 0;               ///< pupil rays (residual pairs; 0 when merit.weight = 0)
   int active_set_rounds = 0;  ///< Ceres solves (more than 1 when a bound became active)
-  double initial_cost = 0;    ///< ½|r|² at the start (0 when the start cannot be traced)
+  double initial_cost = 0;    ///< ½|r|² at the start, rays and operands (0 when the start
+                              ///< cannot be traced)
   double final_cost = 0;      ///< ½|r|² at the answer
-  double initial_rms = 0;     ///< weighted RMS spot radius about the chief ray, mm: √(2 cost)
+  double initial_rms = 0;     ///< weighted RMS spot radius about the chief ray, mm: √(2 ray cost)
+                              ///< / merit.weight (0 when merit.weight = 0)
   double final_rms = 0;
   double total_time_in_seconds = 0;
 

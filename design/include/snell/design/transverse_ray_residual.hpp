@@ -45,6 +45,34 @@ struct LensVariableSlot {
   std::size_t term = 0;
 };
 
+/// The surfaces in S with the variables' values (params, in the order of `variables`) put in
+/// their slots; false (and no NaN passed on) if a value is not finite. Shared by the residuals.
+template <class S>
+bool apply_variables(const std::vector<ConicSurface<double>>& base,
+                     const std::vector<LensVariableSlot>& variables, const S* params,
+                     std::vector<ConicSurface<S>>& s) {
+  s.clear();
+  s.reserve(base.size());
+  for (const ConicSurface<double>& b : base) {
+    ConicSurface<S>& t = s.emplace_back();
+    t.curvature = S(b.curvature), t.conic = S(b.conic), t.thickness = S(b.thickness);
+    t.index_after = b.index_after, t.semi_diameter = b.semi_diameter;
+    for (const double a : b.aspheric) t.aspheric.push_back(S(a));
+  }
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    const S& v = params[i];
+    if (!std::isfinite(value_of(v))) return false;
+    ConicSurface<S>& target = s[variables[i].surface];
+    switch (variables[i].parameter) {
+      case LensParameter::curvature: target.curvature = v; break;
+      case LensParameter::conic: target.conic = v; break;
+      case LensParameter::thickness: target.thickness = v; break;
+      case LensParameter::aspheric: target.aspheric[variables[i].term] = v; break;
+    }
+  }
+  return true;
+}
+
 class TransverseRayResidual {
  public:
   static constexpr int num_residuals = 2;
@@ -67,24 +95,7 @@ class TransverseRayResidual {
   template <class S>
   bool operator()(const S* const* parameters, S* residual) const {
     std::vector<ConicSurface<S>> s;
-    s.reserve(surfaces_.size());
-    for (const ConicSurface<double>& b : surfaces_) {
-      ConicSurface<S>& t = s.emplace_back();
-      t.curvature = S(b.curvature), t.conic = S(b.conic), t.thickness = S(b.thickness);
-      t.index_after = b.index_after, t.semi_diameter = b.semi_diameter;
-      for (const double a : b.aspheric) t.aspheric.push_back(S(a));
-    }
-    for (std::size_t i = 0; i < variables_.size(); ++i) {
-      const S& v = parameters[0][i];
-      if (!std::isfinite(value_of(v))) return false;
-      ConicSurface<S>& target = s[variables_[i].surface];
-      switch (variables_[i].parameter) {
-        case LensParameter::curvature: target.curvature = v; break;
-        case LensParameter::conic: target.conic = v; break;
-        case LensParameter::thickness: target.thickness = v; break;
-        case LensParameter::aspheric: target.aspheric[variables_[i].term] = v; break;
-      }
-    }
+    if (!apply_variables<S>(surfaces_, variables_, parameters[0], s)) return false;
     const auto point = [&](const Ray& r, Vec3<S>& out) {
       const ConicRay<S> traced = trace_conic_ray<S>(
           s, index_before_, lift<S>(r.origin), lift<S>(r.direction), z_image_);

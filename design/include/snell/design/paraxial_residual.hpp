@@ -1,0 +1,111 @@
+#pragma once
+// snell/design/paraxial_residual.hpp — paraxial operands of the lens-design merit, templated on
+// the scalar so that ceres::Jet flows through them: the power (1/EFL) and Seidel's primary
+// spherical aberration coefficient S_I, and ParaxialOperandResidual, one weighted operand as a
+// functor for ceres::DynamicAutoDiffCostFunction (no dependency on Ceres, like
+// TransverseRayResidual).
+//
+// Both come from the y–nu trace of sequential.cpp's paraxial(), in S: at each surface
+// n′u′ = n u − y c (n′ − n), then y += t u′ to the next vertex.
+//   φ = −n′u′ for the ray y = 1, u = 0, EFL = 1/φ (as ParaxialFigures::efl).
+//   S_I = Σ_surfaces [ −A² y Δ(u/n) + 8 a (n′ − n) y⁴ ]   (Welford, Aberrations of Optical Systems,
+//   §7.3 and §8.4) for the marginal ray y = h (the entrance pupil's semi-diameter; stop at surface
+//   1, object at infinity, u = 0), A = n (y c + u) = n′ (y c + u′) the refraction invariant,
+//   Δ(u/n) = u′/n′ − u/n; a = k c³/8 + A4 is the surface's quartic sag coefficient beyond the
+//   sphere's (z = c r²/2 + (1 + k) c³ r⁴/8 + A4 r⁴ + …), the aspheric correction to S_I. Units mm;
+//   S_I > 0 is under-corrected (a positive singlet), and the transverse third-order spherical
+//   aberration of the marginal ray on the paraxial image plane is −S_I / (2 n′ u′).
+#include <snell/core/real_ray.hpp>
+#include <snell/core/scalar.hpp>
+#include <snell/design/transverse_ray_residual.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace snell {
+
+/// The power φ = −n′u′ (1/mm) of the surfaces for the ray y = 1, u = 0, n_object before surface 1
+/// (EFL = 1/φ, as ParaxialFigures::efl; φ = 0 is afocal).
+template <class S>
+S paraxial_power(const std::vector<ConicSurface<S>>& surfaces, double n_object) {
+  S y(1), u(0);
+  double n = n_object;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ConicSurface<S>& s = surfaces[i];
+    const S nu = S(n) * u - y * s.curvature * S(s.index_after - n);
+    u = nu / S(s.index_after);
+    n = s.index_after;
+    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
+  }
+  return -(S(n) * u);
+}
+
+/// Seidel's S_I (mm) for the marginal ray of height h at surface 1 from an object at infinity.
+template <class S>
+S seidel_spherical(const std::vector<ConicSurface<S>>& surfaces, double n_object, double h) {
+  S y(h), u(0), sum(0);
+  double n = n_object;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ConicSurface<S>& s = surfaces[i];
+    const double n2 = s.index_after;
+    const S A = S(n) * (y * s.curvature + u);
+    const S u2 = (S(n) * u - y * s.curvature * S(n2 - n)) / S(n2);
+    const S delta = u2 / S(n2) - u / S(n);
+    const S c3 = s.curvature * s.curvature * s.curvature;
+    S a = s.conic * c3 / S(8);
+    if (!s.aspheric.empty()) a = a + s.aspheric[0];
+    const S y2 = y * y;
+    sum = sum - A * A * y * delta + S(8) * a * S(n2 - n) * y2 * y2;
+    u = u2;
+    n = n2;
+    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
+  }
+  return sum;
+}
+
+/// Which paraxial quantity an operand targets.
+enum class ParaxialQuantity { efl, seidel_spherical };
+
+/// One residual over the variables' parameter block: weight · (S_I − target) for
+/// seidel_spherical; for efl weight · target · (1 − target · φ), which is weight · (EFL − target)
+/// · target/EFL, i.e. weight · (EFL − target) to first order at the target, and smooth through
+/// φ = 0 (afocal), where EFL itself is infinite — so a start of the wrong sign of power can reach
+/// the target.
+class ParaxialOperandResidual {
+ public:
+  static constexpr int num_residuals = 1;
+
+  ParaxialOperandResidual(std::vector<ConicSurface<double>> surfaces, double index_before,
+                          std::vector<LensVariableSlot> variables, ParaxialQuantity quantity,
+                          double target, double weight, double marginal_height)
+      : surfaces_(std::move(surfaces)),
+        index_before_(index_before),
+        variables_(std::move(variables)),
+        quantity_(quantity),
+        target_(target),
+        weight_(weight),
+        h_(marginal_height) {}
+
+  template <class S>
+  bool operator()(const S* const* parameters, S* residual) const {
+    std::vector<ConicSurface<S>> s;
+    if (!apply_variables<S>(surfaces_, variables_, parameters[0], s)) return false;
+    if (quantity_ == ParaxialQuantity::efl) {
+      const S phi = paraxial_power<S>(s, index_before_);
+      residual[0] = S(weight_ * target_) * (S(1) - S(target_) * phi);
+    } else {
+      residual[0] = S(weight_) * (seidel_spherical<S>(s, index_before_, h_) - S(target_));
+    }
+    return std::isfinite(value_of(residual[0]));
+  }
+
+ private:
+  std::vector<ConicSurface<double>> surfaces_;
+  double index_before_;
+  std::vector<LensVariableSlot> variables_;
+  ParaxialQuantity quantity_;
+  double target_, weight_, h_;
+};
+
+}  // namespace snell
