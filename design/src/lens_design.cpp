@@ -122,8 +122,17 @@ void validate(const LensDesignProblem& problem) {
     const LensOperand& o = problem.operands[i];
     const std::string name = "operands[" + std::to_string(i) + "]";
     if (!std::isfinite(o.target)) bad(name + ".target = " + number(o.target) + " is not finite");
-    if (o.quantity == ParaxialQuantity::efl && o.target == 0)
+    if (o.quantity == LensQuantity::efl && o.target == 0)
       bad(name + ": an EFL target of 0 (infinite power)");
+    const bool hinge = o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical;
+    const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
+                      o.quantity == LensQuantity::edge_thickness_max;
+    if (hinge && (o.surface < 1 || o.surface >= surfaces))
+      bad(name + ".surface = " + std::to_string(o.surface) + " has no gap after it to the next "
+          "surface (1.." + std::to_string(surfaces - 1) + ")");
+    if (edge && (!(o.height > 0) || !std::isfinite(o.height)))
+      bad(name + ".height = " + number(o.height) + " on surface " + std::to_string(o.surface) +
+          " is not positive and finite");
     if (!(o.weight > 0) || !std::isfinite(o.weight))
       bad(name + ".weight = " + number(o.weight) + " is not positive and finite");
   }
@@ -180,12 +189,16 @@ std::ostream& operator<<(std::ostream& os, LensParameter p) {
   return os << "LensParameter(" << static_cast<int>(p) << ')';
 }
 
-std::ostream& operator<<(std::ostream& os, ParaxialQuantity q) {
+std::ostream& operator<<(std::ostream& os, LensQuantity q) {
   switch (q) {
-    case ParaxialQuantity::efl: return os << "efl";
-    case ParaxialQuantity::seidel_spherical: return os << "seidel_spherical";
+    case LensQuantity::efl: return os << "efl";
+    case LensQuantity::seidel_spherical: return os << "seidel_spherical";
+    case LensQuantity::centre_thickness_min: return os << "centre_thickness_min";
+    case LensQuantity::centre_thickness_max: return os << "centre_thickness_max";
+    case LensQuantity::edge_thickness_min: return os << "edge_thickness_min";
+    case LensQuantity::edge_thickness_max: return os << "edge_thickness_max";
   }
-  return os << "ParaxialQuantity(" << static_cast<int>(q) << ')';
+  return os << "LensQuantity(" << static_cast<int>(q) << ')';
 }
 
 std::ostream& operator<<(std::ostream& os, const LensVariable& v) {
@@ -282,6 +295,20 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
       }
     if (!rays_only)
       for (const LensOperand& o : problem.operands) {
+        if (o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical) {
+          const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
+                            o.quantity == LensQuantity::edge_thickness_max;
+          const bool minimum = o.quantity == LensQuantity::centre_thickness_min ||
+                               o.quantity == LensQuantity::edge_thickness_min;
+          using Cost = ceres::DynamicAutoDiffCostFunction<ThicknessHingeResidual, kJetStride>;
+          auto* cost = new Cost(new ThicknessHingeResidual(
+              surfaces, slots, static_cast<std::size_t>(o.surface - 1), edge ? o.height : 0.0,
+              minimum, o.target, o.weight));
+          cost->AddParameterBlock(static_cast<int>(nv));
+          cost->SetNumResiduals(ThicknessHingeResidual::num_residuals);
+          target.AddResidualBlock(cost, nullptr, x.data());
+          continue;
+        }
         using Cost = ceres::DynamicAutoDiffCostFunction<ParaxialOperandResidual, kJetStride>;
         auto* cost = new Cost(new ParaxialOperandResidual(surfaces, n_object, slots, o.quantity,
                                                           o.target, o.weight, h));

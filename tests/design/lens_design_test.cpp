@@ -733,7 +733,7 @@ TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
                                                       {0, LensParameter::thickness},
                                                       {1, LensParameter::aspheric, 0}};
   using PCost = ceres::DynamicAutoDiffCostFunction<snell::ParaxialOperandResidual, 4>;
-  for (const auto quantity : {snell::ParaxialQuantity::efl, snell::ParaxialQuantity::seidel_spherical}) {
+  for (const auto quantity : {snell::LensQuantity::efl, snell::LensQuantity::seidel_spherical}) {
     auto* inner = new PCost(new snell::ParaxialOperandResidual(surfaces, 1.0, slots, quantity, 80, 1, 10));
     inner->AddParameterBlock(static_cast<int>(slots.size()));
     inner->SetNumResiduals(1);
@@ -784,7 +784,7 @@ struct BestFormOracle {
     p.lens.surfaces = {surface(c1, 0, t, Medium::constant(n)), surface(c2, 0, f, Medium())};
     p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
     p.merit.epd = 2 * h, p.merit.weight = 0;
-    p.operands = {{snell::ParaxialQuantity::efl, f, 100}, {snell::ParaxialQuantity::seidel_spherical}};
+    p.operands = {{snell::LensQuantity::efl, f, 100}, {snell::LensQuantity::seidel_spherical}};
     return p;
   }
 };
@@ -850,6 +850,102 @@ TEST(OptimizeLens, OracleBestFormSingletFromRandomStarts) {
             << "; worst |dq|/q " << worst_dq << " (" << within_1e8 << " within 1e-8); mean run " << 1e3 * total_time / tried
             << " ms, slowest " << 1e3 * worst_time << " ms\n";
   EXPECT_GE(converged, 95);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Thickness hinges
+
+// The thickness variable of ThicknessAndAsphericVariablesRecoverKnownAnswers (plano-convex, R and
+// K at oracle (b)'s answer, image plane at 4 + f_b, so the unconstrained optimum is t = 4) with a
+// hinge. Inactive (centre ≥ 2, ≤ 10; edge ≥ 2): t → 4 exactly as without it (1e-10 relative).
+// Active: centre ≥ 6, or edge ≥ 5 at h = 10 (edge = t + sag2(10), sag2(10) = −0.98780 mm, so
+// t ≥ 5.98780), or centre ≤ 3, weight 1e4/mm. The spot pulls t back towards 4 with a gradient
+// g = ∂cost/∂t ≈ (NA ≈ 0.1)² × (Δt ≈ 2) ≈ 0.02 /mm at the limit, which the hinge balances with a
+// violation g/w² ≈ 2e-10 mm; the bound 1e-8 mm leaves a factor 50.
+// Started on the violating side (t = 5 for the minima, 9 for the maximum) the hinge is active, its
+// Jacobian is in the Gauss–Newton model, and the solve converges in a few steps. Started on the
+// feasible side (t = 9 for the minimum 6) it does not: the inactive hinge has a zero Jacobian, so
+// the model, blind to it, keeps proposing t = 4, each step is cut back by the trust region, and the
+// iterate crawls down onto the limit from above, ending near it without converging (measured:
+// NO_CONVERGENCE after 50 iterations, 1.4e-7 mm above; checked: within [−1e-8, 1e-6] mm of the
+// limit, feasible). A limitation of one-sided hinges under Levenberg–Marquardt (docs/DESIGN.md).
+TEST(OptimizeLens, ThicknessHingesHoldTheirLimits) {
+  const double n = 1.5, fb = 100;
+  const auto run = [&](double start, std::vector<snell::LensOperand> hinges) {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(0, 0, start, Medium::constant(n)),
+                       surface(-1 / 50.0, -n * n, fb, Medium())};
+    p.variables = {{1, LensParameter::thickness, 0.5, 50}};
+    p.merit.epd = 20, p.merit.z_image = 4 + fb;
+    p.operands = std::move(hinges);
+    return snell::optimize_lens(p);
+  };
+  using Q = snell::LensQuantity;
+  {
+    const snell::LensDesign d = run(9, {{Q::centre_thickness_min, 2, 1e4, 1},
+                                        {Q::centre_thickness_max, 10, 1e4, 1},
+                                        {Q::edge_thickness_min, 2, 1e4, 1, 10}});
+    std::cout << "hinges inactive: t = " << d.lens.surfaces[0].thickness << "\n  " << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(relative(d.lens.surfaces[0].thickness, 4), 1e-10);
+  }
+  const SequentialSurface back = surface(-1 / 50.0, -n * n, fb, Medium());
+  const double edge_want = 5 - snell::sag(back, 10);
+  const struct {
+    const char* name;
+    double start;
+    snell::LensOperand hinge;
+    double want;
+  } cases[] = {{"centre >= 6", 5, {Q::centre_thickness_min, 6, 1e4, 1}, 6},
+               {"edge >= 5 at h = 10", 5, {Q::edge_thickness_min, 5, 1e4, 1, 10}, edge_want},
+               {"centre <= 3", 9, {Q::centre_thickness_max, 3, 1e4, 1}, 3}};
+  for (const auto& c : cases) {
+    const snell::LensDesign d = run(c.start, {c.hinge});
+    const double t = d.lens.surfaces[0].thickness;
+    std::cout << c.name << ", from t = " << c.start << ": t = " << t << " (want " << c.want
+              << ", t - want = " << t - c.want << ")\n  " << d.summary << '\n';
+    EXPECT_TRUE(d.summary.IsSolutionUsable()) << d.summary;
+    EXPECT_LE(d.summary.iterations, kMaxIterations);
+    EXPECT_NEAR(t, c.want, 1e-8);
+  }
+  {
+    const snell::LensDesign d = run(9, {{Q::centre_thickness_min, 6, 1e4, 1}});
+    const double t = d.lens.surfaces[0].thickness;
+    std::cout << "centre >= 6, from the feasible side t = 9: t - 6 = " << t - 6 << "\n  "
+              << d.summary << '\n';
+    EXPECT_GE(t - 6, -1e-8);
+    EXPECT_LE(t - 6, 1e-6);
+  }
+}
+
+TEST(ThicknessHingeResidual, GradientCheckerAgreesWithJets) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 70, Medium())};
+  lens.surfaces[1].aspheric = {2e-6};
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
+                                                      {0, LensParameter::conic},
+                                                      {1, LensParameter::curvature},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::aspheric, 0}};
+  using HCost = ceres::DynamicAutoDiffCostFunction<snell::ThicknessHingeResidual, 4>;
+  // Edge thickness at h = 10 is 6 − 2.3 − 0.4 ≈ 3.3: a minimum of 5 is violated (active).
+  auto* inner = new HCost(new snell::ThicknessHingeResidual(snell::conic_surfaces(lens, 0.55), slots,
+                                                            0, 10, true, 5, 1));
+  inner->AddParameterBlock(static_cast<int>(slots.size()));
+  inner->SetNumResiduals(1);
+  const ScaledCost cost(inner, {0.01, 1, 0.01, 1, 1e-6});
+  const double x[] = {100 / 45.0, -0.5, -100 / 120.0, 6, 2};
+  const double* parameters[] = {x};
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-3;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+  EXPECT_GT(results.residuals[0], 0);  // active
+  std::cout << "GradientChecker, edge-thickness hinge: maximum relative error "
+            << results.maximum_relative_error << '\n';
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -944,12 +1040,16 @@ TEST(OptimizeLens, BadOperandsThrowNamingThem) {
     }
     return "(no exception)";
   };
-  p.operands = {{snell::ParaxialQuantity::efl, 0}};
+  p.operands = {{snell::LensQuantity::efl, 0}};
   EXPECT_NE(message().find("operands[0]: an EFL target of 0"), std::string::npos) << message();
-  p.operands = {{snell::ParaxialQuantity::efl, 100}, {snell::ParaxialQuantity::seidel_spherical, 0, std::nan("")}};
+  p.operands = {{snell::LensQuantity::efl, 100}, {snell::LensQuantity::seidel_spherical, 0, std::nan("")}};
   EXPECT_NE(message().find("operands[1].weight = nan"), std::string::npos) << message();
-  p.operands = {{snell::ParaxialQuantity::seidel_spherical, std::numeric_limits<double>::infinity()}};
+  p.operands = {{snell::LensQuantity::seidel_spherical, std::numeric_limits<double>::infinity()}};
   EXPECT_NE(message().find("operands[0].target = inf"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::centre_thickness_min, 1, 1, 2}};
+  EXPECT_NE(message().find("operands[0].surface = 2 has no gap"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::edge_thickness_min, 1, 1, 1, 0}};
+  EXPECT_NE(message().find("operands[0].height = 0 on surface 1"), std::string::npos) << message();
   p.operands.clear();
   p.merit.weight = 0;
   EXPECT_NE(message().find("nothing to minimise"), std::string::npos) << message();

@@ -78,14 +78,21 @@ struct TransverseMerit {
 /// (mm), residual weight · target · (1 − target/EFL) ≈ weight · (EFL − target), smooth through
 /// the afocal; or Seidel's S_I (mm) for the marginal ray of height merit.epd / 2 from an object at
 /// infinity (stop at surface 1), residual weight · (S_I − target).
-///   {ParaxialQuantity::efl, 100, 1e3}   // EFL = 100 mm, as a stiff target
-///   {ParaxialQuantity::seidel_spherical}  // minimise S_I² (target 0)
+///   {LensQuantity::efl, 100, 1e3}   // EFL = 100 mm, as a stiff target
+///   {LensQuantity::seidel_spherical}  // minimise S_I² (target 0)
+/// Or a thickness hinge on the gap after `surface` (1-based, not the last): its centre thickness,
+/// or its edge thickness t + sag_next(height) − sag(height) at `height` (mm, > 0), kept at least
+/// (…_min) or at most (…_max) `target` mm: residual weight · max(0, violation), zero while the
+/// limit holds, so a stiff weight makes it a soft constraint that costs nothing when inactive.
+///   {LensQuantity::edge_thickness_min, 2, 1e3, 1, 12.5}  // ≥ 2 mm at h = 12.5 after surface 1
 struct LensOperand {
-  ParaxialQuantity quantity = ParaxialQuantity::efl;
+  LensQuantity quantity = LensQuantity::efl;
   double target = 0;
   double weight = 1;
+  int surface = 0;    ///< thickness hinges only: the gap after this surface (1-based)
+  double height = 0;  ///< edge thickness only: where, mm from the axis
 };
-std::ostream& operator<<(std::ostream& os, ParaxialQuantity q);
+std::ostream& operator<<(std::ostream& os, LensQuantity q);
 
 struct LensDesignProblem {
   SequentialLens lens;                   ///< the start: conics or even aspheres

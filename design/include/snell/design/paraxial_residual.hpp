@@ -3,7 +3,9 @@
 // the scalar so that ceres::Jet flows through them: the power (1/EFL) and Seidel's primary
 // spherical aberration coefficient S_I, and ParaxialOperandResidual, one weighted operand as a
 // functor for ceres::DynamicAutoDiffCostFunction (no dependency on Ceres, like
-// TransverseRayResidual).
+// TransverseRayResidual); and the thickness hinges (centre or edge gap at least / at most a
+// limit, ThicknessHingeResidual), which are geometric rather than paraxial but share the operand
+// list.
 //
 // Both come from the y–nu trace of sequential.cpp's paraxial(), in S: at each surface
 // n′u′ = n u − y c (n′ − n), then y += t u′ to the next vertex.
@@ -64,8 +66,71 @@ S seidel_spherical(const std::vector<ConicSurface<S>>& surfaces, double n_object
   return sum;
 }
 
-/// Which paraxial quantity an operand targets.
-enum class ParaxialQuantity { efl, seidel_spherical };
+/// What an operand of the lens-design merit measures: the paraxial EFL or S_I
+/// (ParaxialOperandResidual), or a thickness hinge (ThicknessHingeResidual).
+enum class LensQuantity {
+  efl,
+  seidel_spherical,
+  centre_thickness_min,  ///< hinge: the gap after a surface, on axis, at least target
+  centre_thickness_max,  ///< at most target
+  edge_thickness_min,    ///< hinge: the gap at height h, t + sag_next(h) − sag(h), at least target
+  edge_thickness_max,    ///< at most target
+};
+
+/// The gap after surface i (0-based, i + 1 must exist) at height h: t_i + sag_{i+1}(h) − sag_i(h)
+/// (h = 0: the centre thickness). false where a sag is undefined at h.
+template <class S>
+bool gap_at_height(const std::vector<ConicSurface<S>>& s, std::size_t i, double h, S& out) {
+  if (h == 0) {
+    out = s[i].thickness;
+    return true;
+  }
+  const S rho(h * h);
+  const auto a = aspheric_sag<S>(s[i].curvature, s[i].conic, std::span<const S>(s[i].aspheric), rho);
+  const auto b = aspheric_sag<S>(s[i + 1].curvature, s[i + 1].conic,
+                                 std::span<const S>(s[i + 1].aspheric), rho);
+  if (!a || !b) return false;
+  out = s[i].thickness + (b->conic + b->aspheric) - (a->conic + a->aspheric);
+  return true;
+}
+
+/// One hinge residual: weight · max(0, target − gap) for a minimum, weight · max(0, gap − target)
+/// for a maximum (zero, with zero derivative, while the limit holds), the gap after surface
+/// `surface` (0-based) on axis or at height h.
+class ThicknessHingeResidual {
+ public:
+  static constexpr int num_residuals = 1;
+
+  ThicknessHingeResidual(std::vector<ConicSurface<double>> surfaces,
+                         std::vector<LensVariableSlot> variables, std::size_t surface, double height,
+                         bool minimum, double target, double weight)
+      : surfaces_(std::move(surfaces)),
+        variables_(std::move(variables)),
+        surface_(surface),
+        height_(height),
+        minimum_(minimum),
+        target_(target),
+        weight_(weight) {}
+
+  template <class S>
+  bool operator()(const S* const* parameters, S* residual) const {
+    std::vector<ConicSurface<S>> s;
+    if (!apply_variables<S>(surfaces_, variables_, parameters[0], s)) return false;
+    S gap;
+    if (!gap_at_height<S>(s, surface_, height_, gap)) return false;
+    const S excess = minimum_ ? S(target_) - gap : gap - S(target_);
+    residual[0] = value_of(excess) > 0 ? S(weight_) * excess : S(0);
+    return std::isfinite(value_of(residual[0]));
+  }
+
+ private:
+  std::vector<ConicSurface<double>> surfaces_;
+  std::vector<LensVariableSlot> variables_;
+  std::size_t surface_;
+  double height_;
+  bool minimum_;
+  double target_, weight_;
+};
 
 /// One residual over the variables' parameter block: weight · (S_I − target) for
 /// seidel_spherical; for efl weight · target · (1 − target · φ), which is weight · (EFL − target)
@@ -77,7 +142,7 @@ class ParaxialOperandResidual {
   static constexpr int num_residuals = 1;
 
   ParaxialOperandResidual(std::vector<ConicSurface<double>> surfaces, double index_before,
-                          std::vector<LensVariableSlot> variables, ParaxialQuantity quantity,
+                          std::vector<LensVariableSlot> variables, LensQuantity quantity,
                           double target, double weight, double marginal_height)
       : surfaces_(std::move(surfaces)),
         index_before_(index_before),
@@ -91,7 +156,7 @@ class ParaxialOperandResidual {
   bool operator()(const S* const* parameters, S* residual) const {
     std::vector<ConicSurface<S>> s;
     if (!apply_variables<S>(surfaces_, variables_, parameters[0], s)) return false;
-    if (quantity_ == ParaxialQuantity::efl) {
+    if (quantity_ == LensQuantity::efl) {
       const S phi = paraxial_power<S>(s, index_before_);
       residual[0] = S(weight_ * target_) * (S(1) - S(target_) * phi);
     } else {
@@ -104,7 +169,7 @@ class ParaxialOperandResidual {
   std::vector<ConicSurface<double>> surfaces_;
   double index_before_;
   std::vector<LensVariableSlot> variables_;
-  ParaxialQuantity quantity_;
+  LensQuantity quantity_;
   double target_, weight_, h_;
 };
 
