@@ -3,13 +3,14 @@
 //
 // optimize_lens(problem, options) varies chosen curvatures, conic constants, even-aspheric
 // coefficients and thicknesses of a sequential lens (every other parameter frozen, each variable
-// optionally bounded) to minimise the
-// transverse ray error on a fixed image plane: one residual pair per ray of a Gaussian-quadrature
-// pupil (Forbes 1988, gaussian_quadrature() in sequential.hpp), each ray's error from the chief
-// ray scaled by √(quadrature weight), so that ½|r|² is half the weighted mean square spot radius.
-// Ceres' Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through
-// the real-ray trace (TransverseRayResidual, core/real_ray.hpp): exact derivatives, no finite
-// differences.
+// optionally bounded) to minimise the transverse ray error on a fixed image plane — one residual
+// pair per ray of a Gaussian-quadrature pupil (Forbes 1988, gaussian_quadrature() in
+// sequential.hpp), each ray's error from the chief ray scaled by √(quadrature weight), so that
+// ½|r|² is half the weighted mean square spot radius — plus any operands (LensOperand: EFL and
+// Seidel S_I targets, centre and edge thickness hinges; paraxial_residual.hpp). Ceres'
+// Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through the
+// real-ray trace (TransverseRayResidual, core/real_ray.hpp) and the paraxial trace: exact
+// derivatives, no finite differences.
 //
 // The API mirrors Ceres' own: LensDesignOptions (validated by IsValid()) says how to solve,
 // LensDesignSummary says what happened (termination type, iterations, time, initial and final
@@ -31,7 +32,10 @@
 // Bad input throws snell::InvalidInput naming the field: a variable on a surface that does not
 // exist, an aspheric order that is not 4, 6, …, 16, the thickness of the last surface, twice the
 // same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
-// bounds, a surface with more than 7 aspheric coefficients, options for which IsValid() is false.
+// bounds, a surface with more than 7 aspheric coefficients, an operand with a non-finite target or
+// a non-positive weight, an EFL target of 0, a hinge on a surface with no gap after it or an edge
+// hinge without a positive height, merit.weight = 0 with no operands, options for which IsValid()
+// is false.
 #include <snell/core/sequential.hpp>
 #include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
