@@ -1,4 +1,5 @@
-// optimize_lens(): curvatures and conic constants by Levenberg–Marquardt (Ceres), one residual
+// optimize_lens(): curvatures, conic constants, aspheric coefficients and thicknesses by
+// Levenberg–Marquardt (Ceres), one residual
 // pair per pupil ray, Jacobians by automatic differentiation through trace_conic_ray<ceres::Jet>.
 #include <snell/core/error.hpp>
 #include <snell/core/real_ray.hpp>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -40,38 +42,102 @@ LensDesignTermination from_ceres(ceres::TerminationType t) {
 // Stride of the dynamic Jets: derivatives are computed 4 variables per pass.
 constexpr int kJetStride = 4;
 
-double& slot(SequentialSurface& s, LensParameter p) {
-  return p == LensParameter::curvature ? s.curvature : s.conic;
+std::string to_string_of(const LensVariable& v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// 0-based index into the aspheric coefficients of A_order (order 4, 6, …, 16).
+std::size_t aspheric_term(int order) { return static_cast<std::size_t>(order / 2 - 2); }
+
+double& slot(SequentialSurface& s, const LensVariable& v) {
+  switch (v.parameter) {
+    case LensParameter::curvature: return s.curvature;
+    case LensParameter::conic: return s.conic;
+    case LensParameter::thickness: return s.thickness;
+    case LensParameter::aspheric: break;
+  }
+  const std::size_t term = aspheric_term(v.order);
+  if (s.aspheric.size() <= term) s.aspheric.resize(term + 1, 0.0);
+  return s.aspheric[term];
+}
+
+// The variable's value in the start lens (an aspheric coefficient past the end is 0).
+double start_value(const SequentialSurface& s, const LensVariable& v) {
+  if (v.parameter == LensParameter::aspheric) {
+    const std::size_t term = aspheric_term(v.order);
+    return term < s.aspheric.size() ? s.aspheric[term] : 0.0;
+  }
+  SequentialSurface copy = s;
+  return slot(copy, v);
+}
+
+bool same_variable(const LensVariable& a, const LensVariable& b) {
+  return a.surface == b.surface && a.parameter == b.parameter &&
+         (a.parameter != LensParameter::aspheric || a.order == b.order);
 }
 
 void validate(const LensDesignProblem& problem) {
   const auto bad = [](const std::string& what) { throw InvalidInput("optimize_lens: " + what); };
   const SequentialLens& lens = problem.lens;
   if (lens.surfaces.empty()) bad("the lens has no surfaces");
-  conic_surfaces(lens, problem.merit.wavelength_um);  // throws for aspheric terms
+  const int surfaces = static_cast<int>(lens.surfaces.size());
+  for (int i = 0; i < surfaces; ++i)
+    if (lens.surfaces[i].aspheric.size() > 7)
+      bad("lens.surfaces[" + std::to_string(i) + "] (surface " + std::to_string(i + 1) + ") has " +
+          std::to_string(lens.surfaces[i].aspheric.size()) +
+          " aspheric coefficients, at most 7 (A4 … A16)");
   if (problem.variables.empty()) bad("no variables");
   for (std::size_t i = 0; i < problem.variables.size(); ++i) {
     const LensVariable& v = problem.variables[i];
     const std::string name = "variables[" + std::to_string(i) + "]";
-    if (v.surface < 1 || v.surface > static_cast<int>(lens.surfaces.size()))
+    if (v.surface < 1 || v.surface > surfaces)
       bad(name + ".surface = " + std::to_string(v.surface) + " is not a surface of the lens (1.." +
-          std::to_string(lens.surfaces.size()) + ")");
+          std::to_string(surfaces) + ")");
+    if (v.parameter == LensParameter::aspheric && (v.order < 4 || v.order > 16 || v.order % 2 != 0))
+      bad(name + ".order = " + std::to_string(v.order) + " on surface " +
+          std::to_string(v.surface) + " is not an even-asphere power (4, 6, …, 16)");
+    if (v.parameter == LensParameter::thickness && v.surface == surfaces)
+      bad(name + ": the thickness of the last surface (" + std::to_string(v.surface) +
+          ") is not a variable: the image plane is merit.z_image, fixed");
     for (std::size_t j = 0; j < i; ++j)
-      if (problem.variables[j].surface == v.surface && problem.variables[j].parameter == v.parameter)
+      if (same_variable(problem.variables[j], v))
         bad(name + " repeats variables[" + std::to_string(j) + "]");
     if (std::isnan(v.lower) || std::isnan(v.upper) || !(v.lower < v.upper))
-      bad(name + ": bounds [" + number(v.lower) + ", " + number(v.upper) + "] are not an interval");
-    const double start =
-        v.parameter == LensParameter::curvature ? lens.surfaces[v.surface - 1].curvature
-                                                : lens.surfaces[v.surface - 1].conic;
+      bad(name + " (" + to_string_of(v) + "): bounds [" + number(v.lower) + ", " +
+          number(v.upper) + "] are not an interval");
+    const double start = start_value(lens.surfaces[v.surface - 1], v);
     if (!(start >= v.lower && start <= v.upper))
-      bad(name + ": the start " + number(start) + " is outside its bounds [" + number(v.lower) +
-          ", " + number(v.upper) + "]");
+      bad(name + " (" + to_string_of(v) + "): the start " + number(start) +
+          " is outside its bounds [" + number(v.lower) + ", " + number(v.upper) + "]");
   }
   const TransverseMerit& m = problem.merit;
   if (!(m.epd > 0) || !std::isfinite(m.epd)) bad("merit.epd = " + number(m.epd) + " is not positive");
   if (!std::isfinite(m.z_image)) bad("merit.z_image = " + number(m.z_image) + " is not finite");
   if (!(std::fabs(m.field_deg) < 90)) bad("merit.field_deg = " + number(m.field_deg) + " is not in (-90, 90)");
+  if (!(m.weight >= 0) || !std::isfinite(m.weight))
+    bad("merit.weight = " + number(m.weight) + " is not a non-negative finite number");
+  for (std::size_t i = 0; i < problem.operands.size(); ++i) {
+    const LensOperand& o = problem.operands[i];
+    const std::string name = "operands[" + std::to_string(i) + "]";
+    if (!std::isfinite(o.target)) bad(name + ".target = " + number(o.target) + " is not finite");
+    if (o.quantity == LensQuantity::efl && o.target == 0)
+      bad(name + ": an EFL target of 0 (infinite power)");
+    const bool hinge = o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical;
+    const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
+                      o.quantity == LensQuantity::edge_thickness_max;
+    if (hinge && (o.surface < 1 || o.surface >= surfaces))
+      bad(name + ".surface = " + std::to_string(o.surface) + " has no gap after it to the next "
+          "surface (1.." + std::to_string(surfaces - 1) + ")");
+    if (edge && (!(o.height > 0) || !std::isfinite(o.height)))
+      bad(name + ".height = " + number(o.height) + " on surface " + std::to_string(o.surface) +
+          " is not positive and finite");
+    if (!(o.weight > 0) || !std::isfinite(o.weight))
+      bad(name + ".weight = " + number(o.weight) + " is not positive and finite");
+  }
+  if (m.weight == 0 && problem.operands.empty())
+    bad("nothing to minimise: merit.weight = 0 and no operands");
   if (m.rings < 1 || m.arms < 1)
     bad("merit.rings = " + std::to_string(m.rings) + ", merit.arms = " + std::to_string(m.arms) +
         ": both must be at least 1");
@@ -117,13 +183,28 @@ std::ostream& operator<<(std::ostream& os, LensParameter p) {
   switch (p) {
     case LensParameter::curvature: return os << "curvature";
     case LensParameter::conic: return os << "conic";
+    case LensParameter::aspheric: return os << "aspheric";
+    case LensParameter::thickness: return os << "thickness";
   }
   return os << "LensParameter(" << static_cast<int>(p) << ')';
 }
 
+std::ostream& operator<<(std::ostream& os, LensQuantity q) {
+  switch (q) {
+    case LensQuantity::efl: return os << "efl";
+    case LensQuantity::seidel_spherical: return os << "seidel_spherical";
+    case LensQuantity::centre_thickness_min: return os << "centre_thickness_min";
+    case LensQuantity::centre_thickness_max: return os << "centre_thickness_max";
+    case LensQuantity::edge_thickness_min: return os << "edge_thickness_min";
+    case LensQuantity::edge_thickness_max: return os << "edge_thickness_max";
+  }
+  return os << "LensQuantity(" << static_cast<int>(q) << ')';
+}
+
 std::ostream& operator<<(std::ostream& os, const LensVariable& v) {
-  return os << "LensVariable{surface=" << v.surface << ", " << v.parameter << ", [" << v.lower
-            << ", " << v.upper << "]}";
+  os << "LensVariable{surface=" << v.surface << ", " << v.parameter;
+  if (v.parameter == LensParameter::aspheric) os << " A" << v.order;
+  return os << ", [" << v.lower << ", " << v.upper << "]}";
 }
 
 bool LensDesignOptions::IsValid(std::string* error) const {
@@ -177,15 +258,18 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   if (!options.IsValid(&error)) throw InvalidInput("optimize_lens: " + error);
 
   const TransverseMerit& m = problem.merit;
-  const std::vector<ConicSurface<double>> surfaces = conic_surfaces(problem.lens, m.wavelength_um);
-  const double n_object = problem.lens.object_medium.index(m.wavelength_um);
+  // The start, with the aspheric coefficients that are variables padded into existence.
+  SequentialLens start_lens = problem.lens;
   std::vector<LensVariableSlot> slots;
   std::vector<double> x;
   for (const LensVariable& v : problem.variables) {
-    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter});
-    x.push_back(v.parameter == LensParameter::curvature ? surfaces[v.surface - 1].curvature
-                                                        : surfaces[v.surface - 1].conic);
+    double& value = slot(start_lens.surfaces[v.surface - 1], v);
+    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
+                     v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
+    x.push_back(value);
   }
+  const std::vector<ConicSurface<double>> surfaces = conic_surfaces(start_lens, m.wavelength_um);
+  const double n_object = problem.lens.object_medium.index(m.wavelength_um);
   const double a = m.field_deg * std::numbers::pi / 180;
   const Vec3d direction{0, std::sin(a), std::cos(a)};
   const TransverseRayResidual::Ray chief{{0, 0, 0}, direction};
@@ -196,16 +280,43 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   const std::size_t nv = x.size();
   // One Ceres problem over the variables, with the variables in `fixed` held constant (a
   // SubsetManifold) and the others' bounds given to Ceres.
-  const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed) {
-    for (const PupilPoint& pp : pupil) {
-      using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
-      auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
-                                                      {{pp.x * h, pp.y * h, 0}, direction}, chief,
-                                                      m.z_image, pp.weight));
-      cost->AddParameterBlock(static_cast<int>(nv));
-      cost->SetNumResiduals(TransverseRayResidual::num_residuals);
-      target.AddResidualBlock(cost, nullptr, x.data());
-    }
+  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed,
+                         bool rays_only = false) {
+    if (m.weight > 0)
+      for (const PupilPoint& pp : pupil) {
+        using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
+        auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
+                                                        {{pp.x * h, pp.y * h, 0}, direction},
+                                                        chief, m.z_image, pp.weight * ray_weight));
+        cost->AddParameterBlock(static_cast<int>(nv));
+        cost->SetNumResiduals(TransverseRayResidual::num_residuals);
+        target.AddResidualBlock(cost, nullptr, x.data());
+      }
+    if (!rays_only)
+      for (const LensOperand& o : problem.operands) {
+        if (o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical) {
+          const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
+                            o.quantity == LensQuantity::edge_thickness_max;
+          const bool minimum = o.quantity == LensQuantity::centre_thickness_min ||
+                               o.quantity == LensQuantity::edge_thickness_min;
+          using Cost = ceres::DynamicAutoDiffCostFunction<ThicknessHingeResidual, kJetStride>;
+          auto* cost = new Cost(new ThicknessHingeResidual(
+              surfaces, slots, static_cast<std::size_t>(o.surface - 1), edge ? o.height : 0.0,
+              minimum, o.target, o.weight));
+          cost->AddParameterBlock(static_cast<int>(nv));
+          cost->SetNumResiduals(ThicknessHingeResidual::num_residuals);
+          target.AddResidualBlock(cost, nullptr, x.data());
+          continue;
+        }
+        using Cost = ceres::DynamicAutoDiffCostFunction<ParaxialOperandResidual, kJetStride>;
+        auto* cost = new Cost(new ParaxialOperandResidual(surfaces, n_object, slots, o.quantity,
+                                                          o.target, o.weight, h));
+        cost->AddParameterBlock(static_cast<int>(nv));
+        cost->SetNumResiduals(ParaxialOperandResidual::num_residuals);
+        target.AddResidualBlock(cost, nullptr, x.data());
+      }
+    if (target.NumResidualBlocks() == 0) return;
     std::vector<int> constant;
     for (std::size_t i = 0; i < nv; ++i)
       if (fixed[i]) constant.push_back(static_cast<int>(i));
@@ -225,7 +336,17 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   LensDesign design;
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
-  s.rays = static_cast<int>(pupil.size());
+  s.rays = m.weight > 0 ? static_cast<int>(pupil.size()) : 0;
+  // The ray part of the cost at x, as an RMS spot radius (0 without rays).
+  const auto ray_rms = [&]() {
+    if (m.weight == 0) return 0.0;
+    ceres::Problem rays;
+    build(rays, std::vector<bool>(nv, false), true);
+    double cost = 0;
+    if (!rays.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr))
+      return std::numeric_limits<double>::quiet_NaN();
+    return std::sqrt(2 * std::max(cost, 0.0) / ray_weight);
+  };
   {
     ceres::Problem start;
     build(start, std::vector<bool>(nv, false));
@@ -234,10 +355,12 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
                         nullptr)) {
       s.termination = LensDesignTermination::failure;
       s.message =
-          "at the start a pupil ray misses a surface, is vignetted or totally internally reflected";
+          "at the start a pupil ray misses a surface, is vignetted or totally internally "
+          "reflected, or a paraxial operand is undefined (afocal)";
       return design;
     }
     s.initial_cost = initial_cost;
+    s.initial_rms = ray_rms();
   }
 
   ceres::Solver::Options solver_options;
@@ -300,8 +423,9 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     fixed = next;
   }
 
+  design.lens = start_lens;
   for (std::size_t i = 0; i < nv; ++i)
-    slot(design.lens.surfaces[variables[i].surface - 1], variables[i].parameter) = x[i];
+    slot(design.lens.surfaces[variables[i].surface - 1], variables[i]) = x[i];
   s.termination = from_ceres(summary.termination_type);
   s.message = summary.message;
   if (summary.termination_type == ceres::USER_SUCCESS) {
@@ -311,9 +435,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     s.message = "stopped on an active bound with the iteration or active-set budget spent";
   }
   s.final_cost = summary.final_cost;
-  // The quadrature weights sum to 1, so 2·cost is the weighted mean square radius.
-  s.initial_rms = std::sqrt(2 * std::max(s.initial_cost, 0.0));
-  s.final_rms = std::sqrt(2 * std::max(s.final_cost, 0.0));
+  // The quadrature weights sum to 1, so 2·(ray cost)/weight² is the weighted mean square radius.
+  s.final_rms = ray_rms();
   return design;
 }
 

@@ -5,8 +5,10 @@
 #include <snell/core/real_ray.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/design/lens_design.hpp>
+#include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
+#include <ceres/cost_function.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/jet.h>
@@ -117,7 +119,7 @@ TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   lens.surfaces = {surface(1 / 40.0, -0.7, 6, Medium::constant(1.6)), surface(-1 / 90.0, 2, 80, Medium())};
   const auto sd = snell::conic_surfaces(lens, 0.55);
   std::vector<snell::ConicSurface<J>> sj;
-  for (const auto& s : sd) sj.push_back({J(s.curvature), J(s.conic), s.thickness, s.index_after, 0});
+  for (const auto& s : sd) sj.push_back({J(s.curvature), J(s.conic), J(s.thickness), s.index_after, 0, {}});
   sj[0].curvature = J(sd[0].curvature, 0), sj[1].conic = J(sd[1].conic, 1);
   const auto rd = snell::trace_conic_ray<double>(sd, 1.0, Vec3d{0, 7, 0}, Vec3d{0, 0.05, 1}, 86);
   const auto rj = snell::trace_conic_ray<J>(sj, 1.0, {J(0), J(7), J(0)}, {J(0), J(0.05), J(1)}, 86);
@@ -127,6 +129,106 @@ TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   // so within a few u per operation of the certified double: 1e-13 relative over two surfaces.
   EXPECT_NEAR(rj.point.y.a, rd.point.y, 1e-13 * std::fabs(rd.point.y));
   EXPECT_TRUE(std::isfinite(rj.point.y.v[0]) && std::isfinite(rj.point.y.v[1]));
+}
+
+// A random lens of random_lens's kind whose surfaces carry A4, A6, A8 terms with sags of up to
+// ~0.2 mm at r = 10 mm, either sign (about a third of the surfaces stay plain conics).
+SequentialLens random_aspheric_lens(std::mt19937_64& rng) {
+  SequentialLens lens = random_lens(rng);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (SequentialSurface& s : lens.surfaces) {
+    if (rng() % 3 == 0) continue;
+    s.aspheric = {2e-5 * unit(rng), 2e-7 * unit(rng), 2e-9 * unit(rng)};
+  }
+  return lens;
+}
+
+// trace_conic_ray<double> meets an aspheric surface through intersect_surface itself (the
+// certified Newton of trace_real_ray), so with aspheres too it must be bit-identical (the same
+// 1e-15 bound as for conics, for the same reason).
+TEST(TraceConicRay, AgreesWithTraceRealRayForDoubleAspheres) {
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> height(-9, 9), slope(-0.15, 0.15), z0(-5, 0);
+  int arrived = 0, stopped = 0, identical = 0;
+  for (int lens_case = 0; lens_case < 200; ++lens_case) {
+    const SequentialLens lens = random_aspheric_lens(rng);
+    const auto surfaces = snell::conic_surfaces(lens, 0.5875618);
+    double z_image = 0;
+    for (const auto& s : lens.surfaces) z_image += s.thickness;
+    for (int ray = 0; ray < 50; ++ray) {
+      const Vec3d o{height(rng), height(rng), z0(rng)};
+      const Vec3d d{slope(rng), slope(rng), 1};
+      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
+      const auto got = snell::trace_conic_ray<double>(surfaces, 1.0, o, d, z_image + 10);
+      ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
+      ASSERT_EQ(got.surface, want.surface);
+      if (want.fate != snell::RayFate::arrived) {
+        ++stopped;
+        continue;
+      }
+      ++arrived;
+      identical += got.point == want.point && got.direction == want.direction;
+      const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
+      EXPECT_LE(std::fabs(got.point.x - want.point.x), kTraceAgreement * scale) << got.point;
+      EXPECT_LE(std::fabs(got.point.y - want.point.y), kTraceAgreement * scale) << got.point;
+      EXPECT_LE(std::fabs(got.direction.x - want.direction.x), kTraceAgreement);
+      EXPECT_LE(std::fabs(got.direction.y - want.direction.y), kTraceAgreement);
+    }
+  }
+  std::cout << "aspheres: " << arrived << " rays arrived (" << identical
+            << " bit-identical to trace_real_ray), " << stopped << " stopped\n";
+  EXPECT_GT(arrived, 1000);
+  EXPECT_GT(stopped, 100);
+}
+
+// The Jet trace's values through aspheres: intersect_surface's certified root, then one Newton
+// step in Jets. At a certified root |f(t₀)| ≤ e_f ≈ γ32·Σ|terms of f| ≈ 3.6e-15 × (a few mm), so
+// the end step moves t by ≤ e_f/|f′| ≈ 1e-14 mm; with the generic refraction algebra's few u per
+// operation (1e-13 relative over two surfaces in JetValuesAreTheDoubleTrace) and up to six
+// surfaces and ~100 mm of lever arm to the image plane, the image point agrees to ~1e-13 mm;
+// kJetAsphereAgreement = 1e-11 (relative to max(1 mm, |point|)) leaves two orders of margin and is
+// still 9 orders below what a wrong intersection (a step to the wrong root, a sag term missing)
+// would give.
+constexpr double kJetAsphereAgreement = 1e-11;
+TEST(TraceConicRay, JetValuesThroughAspheresAreTheDoubleTrace) {
+  using J = ceres::Jet<double, 2>;
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> height(-9, 9), slope(-0.15, 0.15);
+  int arrived = 0;
+  double worst = 0;
+  for (int lens_case = 0; lens_case < 100; ++lens_case) {
+    const SequentialLens lens = random_aspheric_lens(rng);
+    const auto sd = snell::conic_surfaces(lens, 0.5875618);
+    std::vector<snell::ConicSurface<J>> sj;
+    for (const auto& s : sd) {
+      snell::ConicSurface<J>& t = sj.emplace_back();
+      t.curvature = J(s.curvature), t.conic = J(s.conic), t.thickness = J(s.thickness, 1);
+      t.index_after = s.index_after, t.semi_diameter = s.semi_diameter;
+      for (std::size_t k = 0; k < s.aspheric.size(); ++k)
+        t.aspheric.push_back(k == 0 ? J(s.aspheric[k], 0) : J(s.aspheric[k]));
+    }
+    double z_image = 0;
+    for (const auto& s : lens.surfaces) z_image += s.thickness;
+    for (int ray = 0; ray < 20; ++ray) {
+      const Vec3d o{height(rng), height(rng), 0};
+      const Vec3d d{slope(rng), slope(rng), 1};
+      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
+      const auto got = snell::trace_conic_ray<J>(sj, 1.0, {J(o.x), J(o.y), J(o.z)},
+                                                 {J(d.x), J(d.y), J(d.z)}, z_image + 10);
+      ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
+      if (want.fate != snell::RayFate::arrived) continue;
+      ++arrived;
+      const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
+      const double error =
+          std::max(std::fabs(got.point.x.a - want.point.x), std::fabs(got.point.y.a - want.point.y));
+      worst = std::max(worst, error / scale);
+      EXPECT_LE(error, kJetAsphereAgreement * scale) << "lens " << lens_case;
+      EXPECT_TRUE(std::isfinite(got.point.y.v[0]) && std::isfinite(got.point.y.v[1]));
+    }
+  }
+  std::cout << "aspheres, Jets: " << arrived << " rays arrived, largest |Jet − double| "
+            << worst << " (relative to max(1 mm, |point|))\n";
+  EXPECT_GT(arrived, 500);
 }
 
 TEST(TraceConicRay, MissAndTotalInternalReflectionAreFates) {
@@ -181,6 +283,69 @@ TEST(TransverseRayResidual, GradientCheckerAgreesWithJets) {
     EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
     EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
     std::cout << "GradientChecker: maximum relative error " << results.maximum_relative_error << '\n';
+  }
+}
+
+// One parameter block x = scale·y: evaluates `inner` at x, the Jacobian with respect to y.
+class ScaledCost final : public ceres::CostFunction {
+ public:
+  ScaledCost(ceres::CostFunction* inner, std::vector<double> scale)
+      : inner_(inner), scale_(std::move(scale)) {
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(scale_.size()));
+    set_num_residuals(inner_->num_residuals());
+  }
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    std::vector<double> x(scale_.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = scale_[i] * parameters[0][i];
+    const double* inner_parameters[] = {x.data()};
+    if (!inner_->Evaluate(inner_parameters, residuals, jacobians)) return false;
+    if (jacobians != nullptr && jacobians[0] != nullptr)
+      for (int r = 0; r < num_residuals(); ++r)
+        for (std::size_t i = 0; i < x.size(); ++i) jacobians[0][r * x.size() + i] *= scale_[i];
+    return true;
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  std::vector<double> scale_;
+};
+
+// The same check for the new variables: aspheric coefficients (implicit differentiation through
+// one Newton step from intersect_surface's root) and thicknesses (the vertices after the gap
+// move), on a lens with aspheres on both surfaces, an off-axis field and skew rays.
+TEST(TransverseRayResidual, GradientCheckerAgreesForAspheresAndThicknesses) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 8, Medium()),
+                   surface(1 / 80.0, 0, 4, Medium::constant(1.7)),
+                   surface(0, 0, 60, Medium())};
+  lens.surfaces[0].aspheric = {-3e-6, 2e-8};
+  lens.surfaces[1].aspheric = {5e-6};
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::aspheric, 0},
+                                                      {0, LensParameter::aspheric, 1},
+                                                      {1, LensParameter::aspheric, 0},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::thickness},
+                                                      {2, LensParameter::thickness}};
+  const Vec3d d{0, std::sin(0.08), std::cos(0.08)};
+  // Ceres' Ridders differences never step below an absolute 1e-3 (max(√ε,
+  // ridders_relative_initial_step_size)), which would throw A4 ~ 1e-6 far off, so the check is on
+  // x = scale·y with y of order 1 (the Jacobian columns times scale: the same derivative).
+  const std::vector<double> scale = {1e-6, 1e-8, 1e-6, 1, 1, 1};
+  for (const Vec3d& o : {Vec3d{3, 6, 0}, Vec3d{-7, 2, 0}, Vec3d{0, -9, 0}}) {
+    const ScaledCost cost(make_cost(lens, slots, o, d, 85, 0.3), scale);
+    const double x[] = {-3, 2, 5, 6, 8, 4};
+    const double* parameters[] = {x};
+    ceres::NumericDiffOptions numeric;
+    numeric.ridders_relative_initial_step_size = 1e-3;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+    EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
+    std::cout << "GradientChecker, aspheres and thicknesses: maximum relative error "
+              << results.maximum_relative_error << '\n';
   }
 }
 
@@ -435,6 +600,354 @@ TEST(OptimizeLens, RandomStartsConverge) {
   }
 }
 
+// (c) The aplanatic points of a sphere. A sphere of radius ρ between glass (n, inside) and air
+// images a point inside the glass at distance ρ/n from its centre — on the side away from the
+// vertex the light leaves through — perfectly, to all orders (spherical aberration zero, the sine
+// condition holds), to the virtual point at distance n ρ from the centre on the same side
+// (Born & Wolf §4.2.3; Welford, Aberrations of Optical Systems §5.4: from the vertex
+// L = R (n + n′)/n, L′ = R (n + n′)/n′, here n′ = 1). The merit is collimated, so the point source
+// inside the glass is made by oracle (a)'s answer in front: the ellipsoid R1 = 10, K = −1/n²
+// focuses the axial beam perfectly at f′ = n R1/(n − 1) = 30 mm, and the rays diverge from there
+// (a cone of 18°) to surface 2, the sphere R2 = −ρ = −10 (convex to the image) at z = t, its centre
+// at t − ρ. The image plane is fixed at the virtual aplanatic image z_I = f′ − ρ (n − 1/n).
+// Variables: t (surface 1's thickness: where the object point sits in the sphere) and K2 (the
+// shape of surface 2). Zero spot at z_I needs the paraxial image there, f′ = t − ρ − ρ/n, so
+// t = f′ + ρ (1 + 1/n) = 46.667, and no spherical aberration at any order, which for these
+// conjugates the sphere gives: K2 = 0 (the Cartesian oval of the aplanatic pair is the sphere
+// itself). Both are found from generic starts; the paraxial condition alone fixes neither K2 nor,
+// with K2 ≠ 0, a zero spot. (Curvature and thickness together, z_I fixed, make a curved
+// Rosenbrock-like valley — the paraxial focus — along which Levenberg–Marquardt crawls: 2 of 100
+// random starts converged within 50 iterations; docs/DESIGN.md.)
+struct AplanaticOracle {
+  double n = 1.5, r1 = 10, f = 30, rho = 10;
+  double z_image() const { return f - rho * (n - 1 / n); }
+  double thickness() const { return f + rho * (1 + 1 / n); }
+  snell::LensDesignProblem problem(double t, double k2) const {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(1 / r1, -1 / (n * n), t, Medium::constant(n)),
+                       surface(-1 / rho, k2, 0, Medium())};
+    p.variables = {{1, LensParameter::thickness}, {2, LensParameter::conic}};
+    p.merit.epd = 20, p.merit.z_image = z_image();
+    return p;
+  }
+};
+// Converged: t to 1e-8 relative and |K2| ≤ 1e-8 (the issue's), RMS spot ≤ 1e-9 f′ (f′ = 30 mm,
+// the front surface's focal length, the system's scale) within 50 iterations. Achievable: the
+// spot is first order in Δt (defocus, ~NA·Δt ≈ 0.3 Δt) and ~1e-2 mm per unit K2, against the
+// ~1e-14 mm rounding floor, so t is determined to ~1e-15 relative and K2 to ~1e-12.
+constexpr double kAplanaticRelativeTolerance = 1e-8;
+
+TEST(OptimizeLens, OracleAplanaticSphere) {
+  const AplanaticOracle o;
+  for (const auto& [t, k2] : {std::pair{40.0, 0.5}, std::pair{58.0, -1.0}, std::pair{35.0, -0.5}}) {
+    const snell::LensDesign d = snell::optimize_lens(o.problem(t, k2));
+    const double got_t = d.lens.surfaces[0].thickness, got_k = d.lens.surfaces[1].conic;
+    std::cout << "oracle (c), start t = " << t << ", K2 = " << k2 << ": t = " << got_t << " (want "
+              << o.thickness() << "), K2 = " << got_k << " (want 0), |dt|/t = "
+              << relative(got_t, o.thickness()) << "\n  " << d.summary << '\n';
+    expect_converged(d, o.f);
+    EXPECT_LE(relative(got_t, o.thickness()), kAplanaticRelativeTolerance);
+    EXPECT_LE(std::fabs(got_k), kConicTolerance);
+    EXPECT_EQ(d.lens.surfaces[1].curvature, -1 / o.rho);  // frozen
+  }
+}
+
+// 100 random starts: t uniform in [31, 41] ∪ [52, 62] mm (the object point 1–11 mm from the answer
+// 46.667 either way; beyond 62 the marginal rays miss the sphere), K2 uniform in ±[0.2, 1],
+// redrawn until every pupil ray can be traced.
+TEST(OptimizeLens, OracleAplanaticSphereFromRandomStarts) {
+  const AplanaticOracle o;
+  std::mt19937_64 rng(63);
+  std::uniform_real_distribution<double> offset(1, 11), conic(0.2, 1);
+  std::bernoulli_distribution sign(0.5);
+  int converged = 0, tried = 0, worst_iterations = 0;
+  double worst_time = 0, total_time = 0, total_iterations = 0, worst_dt = 0, worst_k = 0;
+  while (tried < 100) {
+    const double t = o.thickness() + (sign(rng) ? 1 : -1) * offset(rng);
+    const double k2 = (sign(rng) ? 1 : -1) * conic(rng);
+    const snell::LensDesign d = snell::optimize_lens(o.problem(t, k2));
+    if (d.summary.termination == snell::LensDesignTermination::failure && d.summary.initial_cost == 0)
+      continue;
+    ++tried;
+    const double dt = relative(d.lens.surfaces[0].thickness, o.thickness());
+    const double dk = std::fabs(d.lens.surfaces[1].conic);
+    const bool ok = d.summary.IsSolutionUsable() && d.summary.iterations <= kMaxIterations &&
+                    dt <= kAplanaticRelativeTolerance && dk <= kConicTolerance &&
+                    d.summary.final_rms <= kRmsSpotPerFocal * o.f;
+    converged += ok;
+    if (ok) {
+      worst_iterations = std::max(worst_iterations, d.summary.iterations);
+      worst_dt = std::max(worst_dt, dt), worst_k = std::max(worst_k, dk);
+    } else {
+      std::cout << "oracle (c) start t = " << t << ", K2 = " << k2 << ": t -> "
+                << d.lens.surfaces[0].thickness << ", K2 -> " << d.lens.surfaces[1].conic
+                << "\n  " << d.summary << '\n';
+    }
+    worst_time = std::max(worst_time, d.summary.total_time_in_seconds);
+    total_time += d.summary.total_time_in_seconds;
+    total_iterations += d.summary.iterations;
+  }
+  std::cout << "oracle (c): " << converged << " of " << tried << " random starts converged; "
+            << "iterations mean " << total_iterations / tried << ", worst " << worst_iterations
+            << "; worst |dt|/t " << worst_dt << ", worst |K2| " << worst_k << "; mean run "
+            << 1e3 * total_time / tried << " ms, slowest " << 1e3 * worst_time << " ms\n";
+  EXPECT_GE(converged, 95);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Paraxial operands: EFL and Seidel's S_I
+
+// S_I's conic term is checked by the surfaces that have no spherical aberration at any order:
+// oracle (a)'s ellipsoid and (b)'s hyperboloid give S_I = 0; the sphere term alone is the sum
+// h⁴c³(n−1)/n² ≈ 1e-3 mm for (a), so the cancellation leaves ~u·1e-3; the bound 1e-17 mm is 100 u
+// of that term and 14 orders below the sphere's S_I. EFL: paraxial()'s, to the last bits (the
+// same y–nu operations), here 1e-15 relative.
+TEST(ParaxialOperands, SeidelSphericalVanishesForTheCartesianConicsAndEflIsParaxials) {
+  const double n = 1.5;
+  SequentialLens a;
+  a.surfaces = {surface(n / ((n - 1) * 100), -1 / (n * n), 100, Medium::constant(n))};
+  SequentialLens b;
+  b.surfaces = {surface(0, 0, 5, Medium::constant(n)), surface(-1 / 50.0, -n * n, 100, Medium())};
+  for (const SequentialLens* lens : {&a, &b}) {
+    const auto s = snell::conic_surfaces(*lens, 0.5875618);
+    const double si = snell::seidel_spherical<double>(s, 1.0, 10);
+    auto sphere = s;
+    for (auto& x : sphere) x.conic = 0;
+    const double si_sphere = snell::seidel_spherical<double>(sphere, 1.0, 10);
+    std::cout << "S_I = " << si << " mm (the same surfaces as spheres: " << si_sphere << ")\n";
+    EXPECT_LE(std::fabs(si), 1e-17);
+    EXPECT_GT(si_sphere, 1e-4);  // the sphere is under-corrected: S_I > 0
+    EXPECT_LE(relative(1 / snell::paraxial_power<double>(s, 1.0), snell::paraxial(*lens, 0.5875618).efl), 1e-15);
+  }
+}
+
+TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 70, Medium())};
+  lens.surfaces[1].aspheric = {2e-6};
+  const auto surfaces = snell::conic_surfaces(lens, 0.55);
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
+                                                      {0, LensParameter::conic},
+                                                      {1, LensParameter::curvature},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::aspheric, 0}};
+  using PCost = ceres::DynamicAutoDiffCostFunction<snell::ParaxialOperandResidual, 4>;
+  for (const auto quantity : {snell::LensQuantity::efl, snell::LensQuantity::seidel_spherical}) {
+    auto* inner = new PCost(new snell::ParaxialOperandResidual(surfaces, 1.0, slots, quantity, 80, 1, 10));
+    inner->AddParameterBlock(static_cast<int>(slots.size()));
+    inner->SetNumResiduals(1);
+    const ScaledCost cost(inner, {0.01, 1, 0.01, 1, 1e-6});
+    const double x[] = {100 / 45.0, -0.5, -100 / 120.0, 6, 2};
+    const double* parameters[] = {x};
+    ceres::NumericDiffOptions numeric;
+    numeric.ridders_relative_initial_step_size = 1e-3;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+    std::cout << "GradientChecker, " << quantity << ": maximum relative error "
+              << results.maximum_relative_error << '\n';
+  }
+}
+
+// (d) The best-form thin singlet under Seidel's spherical aberration: a thin lens in air, object
+// at infinity, stop at the lens, has S_I = (h⁴φ³/4)[(n/(n−1))² + (n+2)/(n(n−1)²)(q − q*)² − n/(n+2)]
+// (Welford §7.5; conjugate factor −1), least at the shape factor q = (c1 + c2)/(c1 − c2) =
+// q* = 2(n² − 1)/(n + 2); n = 1.5: q* = 5/7, R1 = 7f/12 = 58.33, R2 = −3.5 f = −350 for f = 100.
+// S_I > 0 for every shape (a singlet cannot be corrected), so minimising S_I² is minimising S_I.
+// The merit is paraxial only (merit.weight = 0): the S_I operand (target 0) and the EFL operand,
+// target f, weight 100/mm. The EFL is then off by S_I ∂S_I/∂φ /(w² f²) ≈ 0.021 × 6.4 / 1e8 ≈ 1.4e-9
+// mm (1.4e-11 relative), and the thin lens's q* does not depend on φ, so q is not moved by it.
+// How well q can be found: the merit has a non-zero minimum, S_I = S0 + ½ S″ Δq², so the cost
+// S_I² changes by 2 S″/(2 S0) Δq² relative, and Levenberg–Marquardt, accepting steps by the cost
+// falling, cannot tell Δq apart once that is below the cost's rounding (a few u, ~1e-15): with
+// S0/S″ = [(n/(n−1))² − n/(n+2)] / [2 (n+2)/(n(n−1)²)] = 0.46 (in q), Δq ≳ √(1e-15 · 0.46) ≈ 2e-8,
+// 3e-8 relative to q*. So the 1e-8 is below what this merit resolves (73 of 100 random
+// starts land within it); the test's bound is kBestFormTolerance = 1e-7, 3× that floor. (Ceres'
+// function_tolerance is set to 0 here: the default 1e-14 stops at Δq ~ 1e-7 already.)
+// Thickness 0 makes the lens thin exactly; at t = 1e-6 f the optimum is measured 4.3e-7 relative
+// off q* (first order in t/f, as the thick lens's S_I is: ~0.43 t/f), so t ≲ 2e-8 f would keep
+// that shift under 1e-8; the t = 1e-6 f run is checked at 1e-6 (the measured shift plus the
+// floor), the t = 0 runs at kBestFormTolerance.
+constexpr double kBestFormTolerance = 1e-7;
+struct BestFormOracle {
+  double n = 1.5, f = 100, h = 10;
+  double q() const { return 2 * (n * n - 1) / (n + 2); }
+  snell::LensDesignOptions options() const {
+    snell::LensDesignOptions opt;
+    opt.function_tolerance = 0;
+    return opt;
+  }
+  snell::LensDesignProblem problem(double c1, double c2, double t) const {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(c1, 0, t, Medium::constant(n)), surface(c2, 0, f, Medium())};
+    p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
+    p.merit.epd = 2 * h, p.merit.weight = 0;
+    p.operands = {{snell::LensQuantity::efl, f, 100}, {snell::LensQuantity::seidel_spherical}};
+    return p;
+  }
+};
+double shape_factor(const SequentialLens& lens) {
+  const double c1 = lens.surfaces[0].curvature, c2 = lens.surfaces[1].curvature;
+  return (c1 + c2) / (c1 - c2);
+}
+
+TEST(OptimizeLens, OracleBestFormSingletSeidel) {
+  const BestFormOracle o;
+  for (const double t : {0.0, 1e-6 * o.f}) {
+    for (const auto& [c1, c2] : {std::pair{1 / 200.0, 0.0}, std::pair{0.0, -1 / 200.0},
+                                 std::pair{1 / 50.0, 1 / 100.0}}) {
+      const snell::LensDesign d = snell::optimize_lens(o.problem(c1, c2, t), o.options());
+      const double q = shape_factor(d.lens), efl = snell::paraxial(d.lens, 0.5875618).efl;
+      std::cout << "oracle (d), t = " << t << ", start c1 = " << c1 << ", c2 = " << c2
+                << ": q = " << q << " (want " << o.q() << "), |dq|/q = " << relative(q, o.q())
+                << ", R1 = " << 1 / d.lens.surfaces[0].curvature << ", R2 = "
+                << 1 / d.lens.surfaces[1].curvature << ", |dEFL|/f = " << relative(efl, o.f)
+                << "\n  " << d.summary << '\n';
+      EXPECT_TRUE(d.summary.IsSolutionUsable()) << d.summary;
+      EXPECT_LE(d.summary.iterations, kMaxIterations);
+      EXPECT_LE(relative(q, o.q()), t == 0 ? kBestFormTolerance : 1e-6);
+      EXPECT_LE(relative(efl, o.f), 1e-10);
+    }
+  }
+}
+
+// 100 random starts: c1, c2 each flat (1 in 5) or a sphere of |R| log-uniform in [0.3 f, 20 f],
+// either sign (any power, including negative and afocal-near), thickness 0.
+TEST(OptimizeLens, OracleBestFormSingletFromRandomStarts) {
+  const BestFormOracle o;
+  std::mt19937_64 rng(64);
+  std::uniform_real_distribution<double> log_r(std::log(0.3 * o.f), std::log(20 * o.f));
+  std::bernoulli_distribution sign(0.5), flat(0.2);
+  const auto draw = [&] { return flat(rng) ? 0.0 : (sign(rng) ? 1 : -1) * std::exp(-log_r(rng)); };
+  int converged = 0, tried = 0, worst_iterations = 0, within_1e8 = 0;
+  double total_time = 0, worst_time = 0, total_iterations = 0, worst_dq = 0;
+  while (tried < 100) {
+    const double c1 = draw(), c2 = draw();
+    if (c1 == c2) continue;  // afocal: the shape factor is undefined
+    const snell::LensDesign d = snell::optimize_lens(o.problem(c1, c2, 0), o.options());
+    ++tried;
+    const double dq = relative(shape_factor(d.lens), o.q());
+    const bool ok = d.summary.IsSolutionUsable() && d.summary.iterations <= kMaxIterations &&
+                    dq <= kBestFormTolerance &&
+                    relative(snell::paraxial(d.lens, 0.5875618).efl, o.f) <= 1e-10;
+    converged += ok;
+    within_1e8 += ok && dq <= 1e-8;
+    if (ok) {
+      worst_iterations = std::max(worst_iterations, d.summary.iterations);
+      worst_dq = std::max(worst_dq, dq);
+    } else {
+      std::cout << "oracle (d) start c1 = " << c1 << ", c2 = " << c2 << ": q -> "
+                << shape_factor(d.lens) << "\n  " << d.summary << '\n';
+    }
+    total_time += d.summary.total_time_in_seconds;
+    worst_time = std::max(worst_time, d.summary.total_time_in_seconds);
+    total_iterations += d.summary.iterations;
+  }
+  std::cout << "oracle (d): " << converged << " of " << tried << " random starts converged; "
+            << "iterations mean " << total_iterations / tried << ", worst " << worst_iterations
+            << "; worst |dq|/q " << worst_dq << " (" << within_1e8 << " within 1e-8); mean run " << 1e3 * total_time / tried
+            << " ms, slowest " << 1e3 * worst_time << " ms\n";
+  EXPECT_GE(converged, 95);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Thickness hinges
+
+// The thickness variable of ThicknessAndAsphericVariablesRecoverKnownAnswers (plano-convex, R and
+// K at oracle (b)'s answer, image plane at 4 + f_b, so the unconstrained optimum is t = 4) with a
+// hinge. Inactive (centre ≥ 2, ≤ 10; edge ≥ 2): t → 4 exactly as without it (1e-10 relative).
+// Active: centre ≥ 6, or edge ≥ 5 at h = 10 (edge = t + sag2(10), sag2(10) = −0.98780 mm, so
+// t ≥ 5.98780), or centre ≤ 3, weight 1e4/mm. The spot pulls t back towards 4 with a gradient
+// g = ∂cost/∂t ≈ (NA ≈ 0.1)² × (Δt ≈ 2) ≈ 0.02 /mm at the limit, which the hinge balances with a
+// violation g/w² ≈ 2e-10 mm; the bound 1e-8 mm leaves a factor 50.
+// Started on the violating side (t = 5 for the minima, 9 for the maximum) the hinge is active, its
+// Jacobian is in the Gauss–Newton model, and the solve converges in a few steps. Started on the
+// feasible side (t = 9 for the minimum 6) it does not: the inactive hinge has a zero Jacobian, so
+// the model, blind to it, keeps proposing t = 4, each step is cut back by the trust region, and the
+// iterate crawls down onto the limit from above, ending near it without converging (measured:
+// NO_CONVERGENCE after 50 iterations, 1.4e-7 mm above; checked: within [−1e-8, 1e-6] mm of the
+// limit, feasible). A limitation of one-sided hinges under Levenberg–Marquardt (docs/DESIGN.md).
+TEST(OptimizeLens, ThicknessHingesHoldTheirLimits) {
+  const double n = 1.5, fb = 100;
+  const auto run = [&](double start, std::vector<snell::LensOperand> hinges) {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(0, 0, start, Medium::constant(n)),
+                       surface(-1 / 50.0, -n * n, fb, Medium())};
+    p.variables = {{1, LensParameter::thickness, 0.5, 50}};
+    p.merit.epd = 20, p.merit.z_image = 4 + fb;
+    p.operands = std::move(hinges);
+    return snell::optimize_lens(p);
+  };
+  using Q = snell::LensQuantity;
+  {
+    const snell::LensDesign d = run(9, {{Q::centre_thickness_min, 2, 1e4, 1},
+                                        {Q::centre_thickness_max, 10, 1e4, 1},
+                                        {Q::edge_thickness_min, 2, 1e4, 1, 10}});
+    std::cout << "hinges inactive: t = " << d.lens.surfaces[0].thickness << "\n  " << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(relative(d.lens.surfaces[0].thickness, 4), 1e-10);
+  }
+  const SequentialSurface back = surface(-1 / 50.0, -n * n, fb, Medium());
+  const double edge_want = 5 - snell::sag(back, 10);
+  const struct {
+    const char* name;
+    double start;
+    snell::LensOperand hinge;
+    double want;
+  } cases[] = {{"centre >= 6", 5, {Q::centre_thickness_min, 6, 1e4, 1}, 6},
+               {"edge >= 5 at h = 10", 5, {Q::edge_thickness_min, 5, 1e4, 1, 10}, edge_want},
+               {"centre <= 3", 9, {Q::centre_thickness_max, 3, 1e4, 1}, 3}};
+  for (const auto& c : cases) {
+    const snell::LensDesign d = run(c.start, {c.hinge});
+    const double t = d.lens.surfaces[0].thickness;
+    std::cout << c.name << ", from t = " << c.start << ": t = " << t << " (want " << c.want
+              << ", t - want = " << t - c.want << ")\n  " << d.summary << '\n';
+    EXPECT_TRUE(d.summary.IsSolutionUsable()) << d.summary;
+    EXPECT_LE(d.summary.iterations, kMaxIterations);
+    EXPECT_NEAR(t, c.want, 1e-8);
+  }
+  {
+    const snell::LensDesign d = run(9, {{Q::centre_thickness_min, 6, 1e4, 1}});
+    const double t = d.lens.surfaces[0].thickness;
+    std::cout << "centre >= 6, from the feasible side t = 9: t - 6 = " << t - 6 << "\n  "
+              << d.summary << '\n';
+    EXPECT_GE(t - 6, -1e-8);
+    EXPECT_LE(t - 6, 1e-6);
+  }
+}
+
+TEST(ThicknessHingeResidual, GradientCheckerAgreesWithJets) {
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
+                   surface(-1 / 120.0, 1.5, 70, Medium())};
+  lens.surfaces[1].aspheric = {2e-6};
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
+                                                      {0, LensParameter::conic},
+                                                      {1, LensParameter::curvature},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::aspheric, 0}};
+  using HCost = ceres::DynamicAutoDiffCostFunction<snell::ThicknessHingeResidual, 4>;
+  // Edge thickness at h = 10 is 6 − 2.3 − 0.4 ≈ 3.3: a minimum of 5 is violated (active).
+  auto* inner = new HCost(new snell::ThicknessHingeResidual(snell::conic_surfaces(lens, 0.55), slots,
+                                                            0, 10, true, 5, 1));
+  inner->AddParameterBlock(static_cast<int>(slots.size()));
+  inner->SetNumResiduals(1);
+  const ScaledCost cost(inner, {0.01, 1, 0.01, 1, 1e-6});
+  const double x[] = {100 / 45.0, -0.5, -100 / 120.0, 6, 2};
+  const double* parameters[] = {x};
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-3;
+  const ceres::GradientChecker checker(
+      &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+  EXPECT_GT(results.residuals[0], 0);  // active
+  std::cout << "GradientChecker, edge-thickness hinge: maximum relative error "
+            << results.maximum_relative_error << '\n';
+}
+
 // ---------------------------------------------------------------------------------------------
 // validation
 
@@ -465,12 +978,124 @@ TEST(OptimizeLens, BadProblemsThrow) {
   p.merit.epd = 0;
   EXPECT_THROW(snell::optimize_lens(p), snell::InvalidInput);
   p.merit.epd = 20;
-  p.lens.surfaces[0].aspheric = {1e-6};
+  p.lens.surfaces[0].aspheric.assign(8, 0.0);  // more than A4 … A16
   EXPECT_THROW(snell::optimize_lens(p), snell::InvalidInput);
   p.lens.surfaces[0].aspheric.clear();
   snell::LensDesignOptions o;
   o.max_num_iterations = -1;
   EXPECT_THROW(snell::optimize_lens(p, o), snell::InvalidInput);
+}
+
+// Each bad variable throws InvalidInput whose message names the variable and what is wrong.
+TEST(OptimizeLens, BadVariablesThrowNamingWhatAndWhere) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(0, 0, 5, Medium::constant(1.5)), surface(-1 / 50.0, 0, 100, Medium())};
+  p.merit.epd = 20, p.merit.z_image = 105;
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  const auto message = [&](std::vector<snell::LensVariable> v) -> std::string {
+    p.variables = std::move(v);
+    try {
+      snell::optimize_lens(p);
+    } catch (const snell::InvalidInput& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  const auto expect = [](const std::string& m, const std::string& a, const std::string& b) {
+    EXPECT_NE(m.find(a), std::string::npos) << m;
+    EXPECT_NE(m.find(b), std::string::npos) << m;
+  };
+  expect(message({{0, LensParameter::curvature}}), "variables[0].surface = 0", "1..2");
+  expect(message({{3, LensParameter::thickness}}), "variables[0].surface = 3", "1..2");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 18}}),
+         "variables[0].order = 18", "surface 2");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 5}}),
+         "variables[0].order = 5", "surface 2");
+  expect(message({{.surface = 1, .parameter = LensParameter::aspheric}}), "variables[0].order = 0",
+         "surface 1");
+  expect(message({{1, LensParameter::curvature}, {2, LensParameter::thickness}}),
+         "variables[1]", "the thickness of the last surface (2)");
+  expect(message({{1, LensParameter::thickness, 6, 3}}), "variables[0]", "[6, 3] are not an interval");
+  expect(message({{1, LensParameter::thickness, nan, inf}}), "variables[0]", "not an interval");
+  expect(message({{1, LensParameter::thickness, 6, 10}}), "the start 5", "outside its bounds");
+  expect(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 6},
+                  {.surface = 2, .parameter = LensParameter::aspheric, .order = 6}}),
+         "variables[1]", "repeats variables[0]");
+  // A4 and A6 of one surface are two variables, not a repeat.
+  EXPECT_EQ(message({{.surface = 2, .parameter = LensParameter::aspheric, .order = 4},
+                     {.surface = 2, .parameter = LensParameter::aspheric, .order = 6}}),
+            "(no exception)");
+}
+
+TEST(OptimizeLens, BadOperandsThrowNamingThem) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, Medium::constant(1.5)), surface(-1 / 50.0, 0, 100, Medium())};
+  p.merit.epd = 20, p.merit.z_image = 105;
+  p.variables = {{1, LensParameter::curvature}};
+  const auto message = [&]() -> std::string {
+    try {
+      snell::optimize_lens(p);
+    } catch (const snell::InvalidInput& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  p.operands = {{snell::LensQuantity::efl, 0}};
+  EXPECT_NE(message().find("operands[0]: an EFL target of 0"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::efl, 100}, {snell::LensQuantity::seidel_spherical, 0, std::nan("")}};
+  EXPECT_NE(message().find("operands[1].weight = nan"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::seidel_spherical, std::numeric_limits<double>::infinity()}};
+  EXPECT_NE(message().find("operands[0].target = inf"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::centre_thickness_min, 1, 1, 2}};
+  EXPECT_NE(message().find("operands[0].surface = 2 has no gap"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::edge_thickness_min, 1, 1, 1, 0}};
+  EXPECT_NE(message().find("operands[0].height = 0 on surface 1"), std::string::npos) << message();
+  p.operands.clear();
+  p.merit.weight = 0;
+  EXPECT_NE(message().find("nothing to minimise"), std::string::npos) << message();
+  p.merit.weight = -1;
+  EXPECT_NE(message().find("merit.weight = -1"), std::string::npos) << message();
+}
+
+// A thickness variable alone: the plano-convex lens of oracle (b) with its answer's R and K frozen
+// focuses at f_b behind the curved vertex, so with the image plane fixed at z = 4 + f_b the only
+// zero of the merit is the thickness 4. From 9 mm it must come back to 4 (to 1e-10 relative: the
+// spot is first order in the defocus, ~(NA = 0.1) × Δt, against a rounding floor of ~1e-14 mm).
+// And aspheric variables: oracle (a)'s answer with A4 and A6 started at non-zero values must
+// return them to 0, the ellipsoid being already perfect. A sag error A h⁴ tilts the refracted
+// marginal ray by ≈ (n−1)/n · 4 A h³ and moves its landing point by f times that, ≈ 1.3e5·A4 mm
+// at h = 10 (≈ 2e7·A6 for A h⁶), against the rounding floor ~1e-14 mm: A4 is determined to
+// ~1e-19 and A6 to ~1e-21; the bounds 1e-17 and 1e-19 leave a factor 100.
+TEST(OptimizeLens, ThicknessAndAsphericVariablesRecoverKnownAnswers) {
+  const double n = 1.5, fb = 100;
+  {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(0, 0, 9, Medium::constant(n)), surface(-1 / 50.0, -n * n, fb, Medium())};
+    p.variables = {{1, LensParameter::thickness, 0.5, 50}};
+    p.merit.epd = 20, p.merit.z_image = 4 + fb;
+    const snell::LensDesign d = snell::optimize_lens(p);
+    std::cout << "thickness variable: t = " << d.lens.surfaces[0].thickness << " (want 4)\n  "
+              << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(relative(d.lens.surfaces[0].thickness, 4), 1e-10);
+  }
+  {
+    snell::LensDesignProblem p;
+    p.lens.surfaces = {surface(n / ((n - 1) * fb), -1 / (n * n), fb, Medium::constant(n))};
+    p.lens.surfaces[0].aspheric = {3e-6};  // A6 is padded in by the variable
+    p.variables = {{.surface = 1, .parameter = LensParameter::aspheric, .order = 4},
+                   {.surface = 1, .parameter = LensParameter::aspheric, .order = 6}};
+    p.merit.epd = 20, p.merit.z_image = fb;
+    p.lens.surfaces[0].aspheric.push_back(-2e-8);
+    const snell::LensDesign d = snell::optimize_lens(p);
+    const auto& a = d.lens.surfaces[0].aspheric;
+    ASSERT_EQ(a.size(), 2u);
+    std::cout << "aspheric variables: A4 = " << a[0] << ", A6 = " << a[1] << " (want 0)\n  "
+              << d.summary << '\n';
+    expect_converged(d, fb);
+    EXPECT_LE(std::fabs(a[0]), 1e-17);
+    EXPECT_LE(std::fabs(a[1]), 1e-19);
+  }
 }
 
 }  // namespace

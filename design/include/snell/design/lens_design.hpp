@@ -1,14 +1,16 @@
 #pragma once
 // snell/design/lens_design.hpp — bend and aspherise lens surfaces until the rays meet.
 //
-// optimize_lens(problem, options) varies chosen curvatures and conic constants of a sequential
-// lens (every other parameter frozen, each variable optionally bounded) to minimise the
-// transverse ray error on a fixed image plane: one residual pair per ray of a Gaussian-quadrature
-// pupil (Forbes 1988, gaussian_quadrature() in sequential.hpp), each ray's error from the chief
-// ray scaled by √(quadrature weight), so that ½|r|² is half the weighted mean square spot radius.
-// Ceres' Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through
-// the real-ray trace (TransverseRayResidual, core/real_ray.hpp): exact derivatives, no finite
-// differences.
+// optimize_lens(problem, options) varies chosen curvatures, conic constants, even-aspheric
+// coefficients and thicknesses of a sequential lens (every other parameter frozen, each variable
+// optionally bounded) to minimise the transverse ray error on a fixed image plane — one residual
+// pair per ray of a Gaussian-quadrature pupil (Forbes 1988, gaussian_quadrature() in
+// sequential.hpp), each ray's error from the chief ray scaled by √(quadrature weight), so that
+// ½|r|² is half the weighted mean square spot radius — plus any operands (LensOperand: EFL and
+// Seidel S_I targets, centre and edge thickness hinges; paraxial_residual.hpp). Ceres'
+// Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through the
+// real-ray trace (TransverseRayResidual, core/real_ray.hpp) and the paraxial trace: exact
+// derivatives, no finite differences.
 //
 // The API mirrors Ceres' own: LensDesignOptions (validated by IsValid()) says how to solve,
 // LensDesignSummary says what happened (termination type, iterations, time, initial and final
@@ -20,7 +22,7 @@
 // alone stalls when a bound cuts correlated variables (docs/DESIGN.md).
 //
 //   snell::LensDesignProblem problem;
-//   problem.lens = lens;                                  // surfaces must be plain conics
+//   problem.lens = lens;                                  // conics or even aspheres
 //   problem.variables = {{1, snell::LensParameter::curvature}, {1, snell::LensParameter::conic}};
 //   problem.merit = {.epd = 20, .z_image = 100};
 //   const snell::LensDesign design = snell::optimize_lens(problem);
@@ -28,9 +30,14 @@
 //   std::cout << design.summary.BriefReport() << '\n';
 //
 // Bad input throws snell::InvalidInput naming the field: a variable on a surface that does not
-// exist, twice the same variable, a start outside its bounds, a surface with aspheric terms,
-// options for which IsValid() is false.
+// exist, an aspheric order that is not 4, 6, …, 16, the thickness of the last surface, twice the
+// same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
+// bounds, a surface with more than 7 aspheric coefficients, an operand with a non-finite target or
+// a non-positive weight, an EFL target of 0, a hinge on a surface with no gap after it or an edge
+// hinge without a positive height, merit.weight = 0 with no operands, options for which IsValid()
+// is false.
 #include <snell/core/sequential.hpp>
+#include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
 #include <iosfwd>
@@ -40,11 +47,18 @@
 
 namespace snell {
 
+/// One design variable: a parameter of one surface, optionally bounded (everything not listed is
+/// frozen). A thickness is the gap after `surface` to the next vertex, so the last surface's is
+/// not a variable (the merit's image plane is z_image, fixed). An aspheric coefficient is A_order
+/// of r^order, order = 4, 6, …, 16; a surface with fewer coefficients is padded with zeros.
+///   {2, LensParameter::thickness, 1, 10}       // gap after surface 2, in [1, 10] mm
+///   {.surface = 3, .parameter = LensParameter::aspheric, .order = 6}  // A6 of surface 3
 struct LensVariable {
   int surface = 1;  ///< 1-based surface number
   LensParameter parameter = LensParameter::curvature;
   double lower = -std::numeric_limits<double>::infinity();  ///< bounds; ±inf = unbounded
   double upper = std::numeric_limits<double>::infinity();
+  int order = 0;  ///< aspheric only: the power of r, 4, 6, …, 16
 };
 std::ostream& operator<<(std::ostream& os, LensParameter p);
 std::ostream& operator<<(std::ostream& os, const LensVariable& v);
@@ -59,12 +73,36 @@ struct TransverseMerit {
   double field_deg = 0;
   int rings = 4;  ///< Gaussian quadrature: exact for r^(2k) up to k = 2 rings − 1
   int arms = 6;
+  /// Multiplies every ray residual (the ray part of the cost is weight² × ½ the mean square spot
+  /// radius); 0 = no ray merit, no rays traced (a purely paraxial merit: operands only).
+  double weight = 1;
 };
 
+/// A paraxial operand (paraxial_residual.hpp), from the y–nu trace at merit.wavelength_um: the EFL
+/// (mm), residual weight · target · (1 − target/EFL) ≈ weight · (EFL − target), smooth through
+/// the afocal; or Seidel's S_I (mm) for the marginal ray of height merit.epd / 2 from an object at
+/// infinity (stop at surface 1), residual weight · (S_I − target).
+///   {LensQuantity::efl, 100, 1e3}   // EFL = 100 mm, as a stiff target
+///   {LensQuantity::seidel_spherical}  // minimise S_I² (target 0)
+/// Or a thickness hinge on the gap after `surface` (1-based, not the last): its centre thickness,
+/// or its edge thickness t + sag_next(height) − sag(height) at `height` (mm, > 0), kept at least
+/// (…_min) or at most (…_max) `target` mm: residual weight · max(0, violation), zero while the
+/// limit holds, so a stiff weight makes it a soft constraint that costs nothing when inactive.
+///   {LensQuantity::edge_thickness_min, 2, 1e3, 1, 12.5}  // ≥ 2 mm at h = 12.5 after surface 1
+struct LensOperand {
+  LensQuantity quantity = LensQuantity::efl;
+  double target = 0;
+  double weight = 1;
+  int surface = 0;    ///< thickness hinges only: the gap after this surface (1-based)
+  double height = 0;  ///< edge thickness only: where, mm from the axis
+};
+std::ostream& operator<<(std::ostream& os, LensQuantity q);
+
 struct LensDesignProblem {
-  SequentialLens lens;                   ///< the start; plain conics (no aspheric terms)
+  SequentialLens lens;                   ///< the start: conics or even aspheres
   std::vector<LensVariable> variables;   ///< everything else is frozen
   TransverseMerit merit;
+  std::vector<LensOperand> operands;     ///< added to the ray merit (or alone, merit.weight = 0)
 };
 
 struct LensDesignOptions {
@@ -95,11 +133,13 @@ struct LensDesignSummary {
   LensDesignTermination termination = LensDesignTermination::failure;
   std::string message;        ///< why the solver stopped, in words
   int iterations = 0;         ///< successful and unsuccessful steps, as Ceres counts them
-  int rays = 0;               ///< pupil rays (residual pairs)
+  int rays = 0;               ///< pupil rays (residual pairs; 0 when merit.weight = 0)
   int active_set_rounds = 0;  ///< Ceres solves (more than 1 when a bound became active)
-  double initial_cost = 0;    ///< ½|r|² at the start (0 when the start cannot be traced)
+  double initial_cost = 0;    ///< ½|r|² at the start, rays and operands (0 when the start
+                              ///< cannot be traced)
   double final_cost = 0;      ///< ½|r|² at the answer
-  double initial_rms = 0;     ///< weighted RMS spot radius about the chief ray, mm: √(2 cost)
+  double initial_rms = 0;     ///< weighted RMS spot radius about the chief ray, mm: √(2 ray cost)
+                              ///< / merit.weight (0 when merit.weight = 0)
   double final_rms = 0;
   double total_time_in_seconds = 0;
 
