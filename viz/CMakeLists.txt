@@ -17,6 +17,11 @@ set(SNELL_VTK_MODULES
   RenderingCore         # actors, mappers, renderer, window, interactor, vtkWindowToImageFilter
   RenderingOpenGL2      # the OpenGL implementation of RenderingCore (object-factory overrides)
   IOImage               # vtkPNGWriter
+  ChartsCore            # vtkChartXY, vtkPlotLine, vtkPlotPoints, vtkAxis (chart.cpp)
+  ViewsContext2D        # vtkContextView (chart.cpp)
+  RenderingContext2D    # vtkContextScene, vtkPen
+  RenderingContextOpenGL2  # the OpenGL 2-D context device (object-factory override)
+  RenderingFreeType     # text of titles, tick labels and legends (object-factory override)
   IOXML)                # vtkXMLPolyDataWriter
 find_package(VTK 9 CONFIG QUIET COMPONENTS ${SNELL_VTK_MODULES})
 if(NOT VTK_FOUND)
@@ -42,6 +47,7 @@ snell_add_library(viz
     src/from_trace.cpp
     src/camera_view.cpp         # pinhole-camera pictures (no rendering: vtkImageData -> PNG)
     src/spot_diagram.cpp        # spot diagrams (no rendering either)
+    src/chart.cpp               # x-y charts through VTK's charts (off-screen), and as CSV
   PUBLIC_DEPS snell::core
   PRIVATE_DEPS snell::geometry ${SNELL_VTK_MODULES})
 # Registers RenderingOpenGL2's factory overrides (vtkRenderWindow -> vtkXOpenGLRenderWindow, ...)

@@ -20,6 +20,9 @@ snell_add_test(viz_camera_view_test SOURCES camera_view_test.cpp
 # Spot diagrams are drawn pixel by pixel too: no display needed.
 snell_add_test(viz_spot_diagram_test SOURCES spot_diagram_test.cpp
   LIBS snell::viz snell::geometry snell::core VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
+# Charts are rendered (VTK's charts in an off-screen window): the rendering tests need a display.
+snell_add_test(viz_chart_test SOURCES chart_test.cpp
+  LIBS snell::viz snell::geometry snell::core VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
 snell_add_test(viz_window_test SOURCES window_test.cpp LIBS snell::viz snell::geometry snell::core)
 
 # Every test here carries the label "viz": `xvfb-run -a ctest -L viz` runs exactly these.

@@ -1,6 +1,7 @@
 #pragma once
 // snell::viz — pictures and files of what core traced. VTK stays behind the compiled layer.
 #include <snell/viz/camera_view.hpp>
+#include <snell/viz/chart.hpp>
 #include <snell/viz/colormap.hpp>
 #include <snell/viz/from_trace.hpp>
 #include <snell/viz/png.hpp>
