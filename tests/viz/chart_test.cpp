@@ -323,6 +323,30 @@ TEST(ChartCsv, OneRowPerPointThenOnePerMarkerQuotedAndExact) {
             "b,75,,limit\n");
 }
 
+TEST(ChartExample, TheHeadersExampleWorks) {  // chart.hpp's example, as it is written there
+  const fs::path dir = scratch_dir("example");
+  snell::Chart c;
+  c.title = "Cooke triplet as meshes";
+  c.x = {"triangles", snell::AxisScale::log};
+  c.y.label = "RMS spot error (mm)";  // automatic: log here, the values span 5000-fold
+  snell::ChartSeries& mesh = c.series.emplace_back();
+  mesh.name = "mesh";
+  mesh.points = {{1e3, 2e-4}, {1e4, 3e-6}, {1e5, 4e-8}};
+  mesh.markers.push_back({"coarsest meeting 1e-6", 3e4, 9e-7, snell::ChartMarker::Kind::point});
+  EXPECT_EQ(snell::resolved_scale(c, 'y'), snell::AxisScale::log);
+  snell::write_chart_csv(c, (dir / "mesh.csv").string());
+  EXPECT_EQ(slurp(dir / "mesh.csv"),
+            "series,triangles,RMS spot error (mm),marker\n"
+            "mesh,1000,2e-04,\nmesh,10000,3e-06,\nmesh,1e+05,4e-08,\n"  // shortest exact
+            "mesh,30000,9e-07,coarsest meeting 1e-6\n");
+  if (!snell::offscreen_rendering_available()) GTEST_SKIP() << kNoDisplay;
+  snell::write_chart_png(c, (dir / "mesh.png").string());
+  const Image im = read_png((dir / "mesh.png").string());
+  EXPECT_EQ(im.width, 800);  // the default size
+  EXPECT_EQ(im.height, 600);
+  EXPECT_GT(pixels_like(im, snell::depth_rgb(0)), kMinSeriesPixels);
+}
+
 TEST(ChartPrint, SeriesAndEnums) {
   std::ostringstream os;
   os << mesh_chart().series[0] << ' ' << snell::AxisScale::log << ' ' << snell::SeriesStyle::points;

@@ -31,6 +31,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <ostream>
@@ -163,20 +164,32 @@ void configure_axis(vtkAxis* axis, const ChartAxis& a, bool log, std::pair<doubl
   axis->SetBehavior(vtkAxis::FIXED);
   axis->SetUnscaledRange(range.first, range.second);
   if (log) {
-    // VTK's own log ticks add 2 and 5 × 10^k, whose labels run into each other over a few decades:
-    // tick whole decades instead (every n-th, for at most 8), when the range holds two or more.
-    const int first = static_cast<int>(std::ceil(std::log10(range.first) - 1e-9));
-    const int last = static_cast<int>(std::floor(std::log10(range.second) + 1e-9));
+    // VTK's own log ticks run their labels into each other (2, 3, … 9 × 10^k): tick whole decades
+    // instead (every n-th, for at most 8) when the range holds two or more, else 1, 2 and 5 ×
+    // 10^k when it holds two or more of those, else leave it to VTK.
+    const double lo = std::log10(range.first), hi = std::log10(range.second);
+    const int first = static_cast<int>(std::ceil(lo - 1e-9));
+    const int last = static_cast<int>(std::floor(hi + 1e-9));
+    vtkNew<vtkDoubleArray> positions;  // in the axis' scaled (log10) coordinates
+    vtkNew<vtkStringArray> labels;
     if (last > first) {
       const int step = (last - first) / 8 + 1;
-      vtkNew<vtkDoubleArray> positions;
-      vtkNew<vtkStringArray> labels;
       for (int k = first; k <= last; k += step) {
-        positions->InsertNextValue(k);  // in the axis' scaled (log10) coordinates
+        positions->InsertNextValue(k);
         labels->InsertNextValue(decade_label(k));
       }
-      axis->SetCustomTickPositions(positions, labels);
+    } else {
+      for (int k = first - 1; k <= last; ++k)
+        for (double m : {1.0, 2.0, 5.0}) {
+          const double v = m * std::pow(10.0, k);
+          if (std::log10(v) < lo - 1e-9 || std::log10(v) > hi + 1e-9) continue;
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%g", v);
+          positions->InsertNextValue(std::log10(v));
+          labels->InsertNextValue(buf);
+        }
     }
+    if (positions->GetNumberOfTuples() >= 2) axis->SetCustomTickPositions(positions, labels);
   }
   axis->GetTitleProperties()->SetFontSize(14);
   axis->GetLabelProperties()->SetFontSize(12);

@@ -2,10 +2,14 @@
 // snell/viz/chart.hpp — x–y charts (measurements against each other: error vs triangle count,
 // throughput vs error, …) drawn off-screen with VTK's charts into a PNG, or written as CSV.
 //
-//   snell::Chart c{"Cooke triplet as meshes", {"triangles", snell::AxisScale::log},
-//                  {"RMS spot error (mm)"}, {}};
-//   c.series.push_back({"mesh", {{1e3, 2e-4}, {1e4, 3e-6}, {1e5, 4e-8}}});
-//   c.series[0].markers.push_back({"coarsest meeting 1e-6", 3e4, 9e-7});
+//   snell::Chart c;
+//   c.title = "Cooke triplet as meshes";
+//   c.x = {"triangles", snell::AxisScale::log};
+//   c.y.label = "RMS spot error (mm)";  // automatic: log here, the values span 5000-fold
+//   snell::ChartSeries& mesh = c.series.emplace_back();
+//   mesh.name = "mesh";
+//   mesh.points = {{1e3, 2e-4}, {1e4, 3e-6}, {1e5, 4e-8}};
+//   mesh.markers.push_back({"coarsest meeting 1e-6", 3e4, 9e-7, snell::ChartMarker::Kind::point});
 //   snell::write_chart_png(c, "mesh.png");
 //   snell::write_chart_csv(c, "mesh.csv");
 //
@@ -13,9 +17,13 @@
 // automatic — log when every value on that axis (points and markers of all series) is > 0 and
 // max / min > 100, else linear (resolved_scale() says which). Series i is drawn in depth_rgb(i)
 // (colormap.hpp: Tableau 10, cycling every 10) as a 2-px line, points (filled circles), or both,
-// and named in the legend (top right). A marker is drawn in its series' colour: a point marker as
-// a large cross at (x, y), a vertical-line marker as a dashed line at x across the plot (y
-// unused); its label is its entry in the legend. Axis ranges fit everything drawn, with a margin.
+// and named in the legend, which goes in the corner of the plot with the least data in it. A
+// marker is drawn in its series' colour: a point marker as a large cross at (x, y), a
+// vertical-line marker as a dashed line at x across the plot (y unused); its label is its entry
+// in the legend. Axis ranges fit everything drawn, with a margin of 5 % of the span (in decades
+// on a log axis) each side; a log axis is ticked at whole decades (every n-th, at most 8 ticks)
+// when its range holds two or more, labelled 0.001 … 1000 plainly and 1e-6 beyond; else at 1, 2
+// and 5 × 10^k.
 //
 // Validity (checked by every writer, which throws snell::InvalidInput naming the function, and the
 // series by index and name, and the point or marker by index): at least one series; every series
@@ -82,7 +90,8 @@ AxisScale resolved_scale(const Chart& chart, char axis);
 /// background).
 void write_chart_png(const Chart& chart, const std::string& path, int width = 800, int height = 600);
 
-/// Writes the chart's data as CSV (RFC 4180 quoting, numbers with 17 significant digits): a header
+/// Writes the chart's data as CSV (RFC 4180 quoting, numbers in the shortest form that reads back
+/// exactly, e.g. 1e+05, 2e-04, 0.1): a header
 /// `series,<x label>,<y label>,marker` (the labels "x" and "y" when empty), then one row per point
 /// (series name, x, y, an empty marker field) in order, then one per marker (series name, x, y —
 /// empty for a vertical line —, the marker's label).
