@@ -204,6 +204,18 @@ TEST(ChartPng, AnotherSizeAndASinglePoint) {
   EXPECT_GT(pixels_like(im, snell::depth_rgb(0)), 20) << path;
 }
 
+TEST(ChartPng, ValuesNearTheLimitsOfDoubleStillDraw) {
+  if (!snell::offscreen_rendering_available()) GTEST_SKIP() << kNoDisplay;
+  snell::Chart c;
+  c.x = {"x", snell::AxisScale::linear};
+  c.y = {"y", snell::AxisScale::log};
+  c.series.push_back(series("wide", {{-1.7e308, 1e-300}, {1.7e308, 1e300}}));
+  c.series.push_back(series("subnormal", {{0, 4.9e-324}, {1, 1.7e308}}));
+  const std::string path = (scratch_dir("limits") / "wide.png").string();
+  snell::write_chart_png(c, path, 320, 240);
+  EXPECT_EQ(read_png(path).width, 320);
+}
+
 TEST(ChartErrors, NonPositiveValuesOnALogAxisAreRefusedNamingSeriesAndPoint) {
   const std::string path = (scratch_dir("log") / "never.png").string();
   snell::Chart c = mesh_chart();

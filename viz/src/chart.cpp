@@ -110,6 +110,9 @@ void require_valid(const Chart& c, const char* fn) {
 // The drawn range of an axis: everything on it, with a margin of 5 % of the span each side (of
 // the span in decades on a log axis); a single value gets ±10 % of itself (±1 if 0; ±half a
 // decade on a log axis).
+double t_min_normal() { return std::log10(std::numeric_limits<double>::min()); }
+double t_max() { return std::log10(std::numeric_limits<double>::max()); }
+
 std::pair<double, double> axis_range(const Chart& c, char axis, bool log) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for_each_value(c, axis, [&](double v) {
@@ -117,14 +120,21 @@ std::pair<double, double> axis_range(const Chart& c, char axis, bool log) {
     lo = std::min(lo, t);
     hi = std::max(hi, t);
   });
+  const double lo0 = lo, hi0 = hi;
   double span = hi - lo;
   if (span == 0) {
     const double half = log ? 0.5 : (lo != 0 ? 0.1 * std::abs(lo) : 1.0);
     lo -= half, hi += half;
-  } else {
+  } else if (std::isfinite(span) && std::isfinite(lo - 0.05 * span) && std::isfinite(hi + 0.05 * span)) {
     lo -= 0.05 * span, hi += 0.05 * span;
+  }  // else values near ±DBL_MAX: no margin rather than an infinite range
+  if (log) {
+    // The margin must not take 10^lo to 0 or 10^hi to infinity (VTK hangs on a log range from 0);
+    // values there (normal doubles: 10^-307.6 .. 10^308.2) keep their place, without a margin.
+    lo = std::max(lo, std::min(t_min_normal(), lo0));
+    hi = std::min(hi, std::max(t_max(), hi0));
+    return {std::pow(10.0, lo), std::pow(10.0, hi)};
   }
-  if (log) return {std::pow(10.0, lo), std::pow(10.0, hi)};
   return {lo, hi};
 }
 
