@@ -209,11 +209,27 @@ TEST(ChartPng, ValuesNearTheLimitsOfDoubleStillDraw) {
   snell::Chart c;
   c.x = {"x", snell::AxisScale::linear};
   c.y = {"y", snell::AxisScale::log};
-  c.series.push_back(series("wide", {{-1.7e308, 1e-300}, {1.7e308, 1e300}}));
-  c.series.push_back(series("subnormal", {{0, 4.9e-324}, {1, 1.7e308}}));
+  c.series.push_back(series("wide", {{-1e300, 1e-300}, {1e300, 1e300}}));
+  c.series.push_back(series("subnormal", {{0, 4.9e-324}, {1, 1e300}}));
   const std::string path = (scratch_dir("limits") / "wide.png").string();
   snell::write_chart_png(c, path, 320, 240);
   EXPECT_EQ(read_png(path).width, 320);
+  c.series = {series("lone", {{1e300, -1e300}})};
+  c.y.scale = snell::AxisScale::linear;
+  snell::write_chart_png(c, path, 320, 240);
+  EXPECT_EQ(read_png(path).height, 240);
+}
+
+TEST(ChartErrors, ValuesBeyondTenToThe300AreRefused) {  // VTK's tick layout hung on 1.7e308
+  snell::Chart c = linear_chart();
+  c.series[1].points[2].first = 1.7e308;
+  const std::string e = snell::chart_problem(c);
+  EXPECT_NE(e.find("series 1 ('certified'): point 2 (x = 1.7e+308, y = 25) lies beyond ±1e300"),
+            std::string::npos) << e;
+  c = mesh_chart();
+  c.series[0].markers[0].y = -1e301;
+  EXPECT_NE(snell::chart_problem(c).find("marker 0 ('singlet: coarsest meeting 1e-6') lies beyond"),
+            std::string::npos) << snell::chart_problem(c);
 }
 
 TEST(ChartErrors, NonPositiveValuesOnALogAxisAreRefusedNamingSeriesAndPoint) {

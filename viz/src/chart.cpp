@@ -60,22 +60,30 @@ template <class F> void for_each_value(const Chart& c, char axis, F&& f) {
   }
 }
 
+// Beyond this VTK's tick layout can spin for ever (a lone 1.7e308 on a linear axis did).
+bool drawable(double v) { return std::abs(v) <= 1e300; }
+
 // The validity of chart.hpp, except the log-axis rule (which needs the resolved scales).
 std::string basic_problem(const Chart& c) {
   if (c.series.empty()) return "no series to draw";
   for (std::size_t k = 0; k < c.series.size(); ++k) {
     const ChartSeries& s = c.series[k];
     if (s.points.empty()) return who(k, s) + " has no points";
-    for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const std::string pw = who(k, s) + ": point " + std::to_string(i) + " " + point_text(s.points[i]);
       if (!std::isfinite(s.points[i].first) || !std::isfinite(s.points[i].second))
-        return who(k, s) + ": point " + std::to_string(i) + " " + point_text(s.points[i]) +
-               " is not finite";
+        return pw + " is not finite";
+      if (!drawable(s.points[i].first) || !drawable(s.points[i].second))
+        return pw + " lies beyond ±1e300 (VTK's charts cannot lay out such ranges)";
+    }
     for (std::size_t i = 0; i < s.markers.size(); ++i) {
       const ChartMarker& m = s.markers[i];
       const std::string mw = who(k, s) + ": marker " + std::to_string(i) + " ('" + m.label + "')";
+      const bool has_y = m.kind == ChartMarker::Kind::point;
       if (!std::isfinite(m.x)) return mw + ": x = " + detail::str(m.x) + " is not finite";
-      if (m.kind == ChartMarker::Kind::point && !std::isfinite(m.y))
-        return mw + ": y = " + detail::str(m.y) + " is not finite";
+      if (has_y && !std::isfinite(m.y)) return mw + ": y = " + detail::str(m.y) + " is not finite";
+      if (!drawable(m.x) || (has_y && !drawable(m.y)))
+        return mw + " lies beyond ±1e300 (VTK's charts cannot lay out such ranges)";
     }
   }
   return {};
@@ -135,7 +143,8 @@ std::pair<double, double> axis_range(const Chart& c, char axis, bool log) {
     hi = std::min(hi, std::max(t_max(), hi0));
     return {std::pow(10.0, lo), std::pow(10.0, hi)};
   }
-  return {lo, hi};
+  const double big = std::numeric_limits<double>::max();  // a lone ±DBL_MAX: ±10 % overflows
+  return {std::max(lo, -big), std::min(hi, big)};
 }
 
 vtkSmartPointer<vtkTable> table_of(const std::vector<std::pair<double, double>>& points) {

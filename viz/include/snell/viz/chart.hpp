@@ -27,7 +27,8 @@
 //
 // Validity (checked by every writer, which throws snell::InvalidInput naming the function, and the
 // series by index and name, and the point or marker by index): at least one series; every series
-// has at least one point; every x and y (and marker x, and a point marker's y) is finite; on a log
+// has at least one point; every x and y (and marker x, and a point marker's y) is finite and within
+// ±1e300 (VTK's tick layout can hang beyond); on a log
 // axis (explicit, or automatic resolved to log) every value is > 0 — such points are refused, not
 // dropped, since a point silently missing from a chart is worse than no chart. width and height
 // are in [64, 8192].
