@@ -220,6 +220,20 @@ TEST(ChartPng, ValuesNearTheLimitsOfDoubleStillDraw) {
   EXPECT_EQ(read_png(path).height, 240);
 }
 
+TEST(ChartPng, ASpanOfAFewUlpsStillDraws) {  // VTK's tick layout hung on 1 .. 1 + 2.2e-16
+  if (!snell::offscreen_rendering_available()) GTEST_SKIP() << kNoDisplay;
+  const double e = std::numeric_limits<double>::epsilon();
+  const std::string path = (scratch_dir("ulps") / "ulps.png").string();
+  for (snell::AxisScale scale : {snell::AxisScale::linear, snell::AxisScale::log}) {
+    snell::Chart c;
+    c.x = {"x", scale};
+    c.y = {"y", scale};
+    c.series.push_back(series("ulps", {{1, 1}, {1 + e, 1 + 2 * e}}));
+    snell::write_chart_png(c, path, 320, 240);
+    EXPECT_EQ(read_png(path).width, 320) << scale;
+  }
+}
+
 TEST(ChartErrors, ValuesBeyondTenToThe300AreRefused) {  // VTK's tick layout hung on 1.7e308
   snell::Chart c = linear_chart();
   c.series[1].points[2].first = 1.7e308;

@@ -130,6 +130,13 @@ std::pair<double, double> axis_range(const Chart& c, char axis, bool log) {
   });
   const double lo0 = lo, hi0 = hi;
   double span = hi - lo;
+  // VTK's tick layout hangs on a span of a few ulps (1 and 1 + 2.2e-16): widen a span under
+  // 1e-12 of the values' magnitude to that, about its middle.
+  const double min_span = 1e-12 * std::max(std::abs(lo), std::abs(hi));
+  if (span > 0 && span < min_span) {
+    const double mid = lo + span / 2;
+    lo = mid - min_span / 2, hi = mid + min_span / 2, span = hi - lo;
+  }
   if (span == 0) {
     const double half = log ? 0.5 : (lo != 0 ? 0.1 * std::abs(lo) : 1.0);
     lo -= half, hi += half;
