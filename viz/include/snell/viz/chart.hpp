@@ -21,7 +21,7 @@
 // marker is drawn in its series' colour: a point marker as a large cross at (x, y), a
 // vertical-line marker as a dashed line at x across the plot (y unused); its label is its entry
 // in the legend. Axis ranges fit everything drawn, with a margin of 5 % of the span (in decades
-// on a log axis) each side; a log axis is ticked at whole decades (every n-th, at most 8 ticks)
+// on a log axis) each side (a span under 1e-12 of the values' magnitude is widened to that); a log axis is ticked at whole decades (every n-th, at most 8 ticks)
 // when its range holds two or more, labelled 0.001 … 1000 plainly and 1e-6 beyond; else at 1, 2
 // and 5 × 10^k.
 //
