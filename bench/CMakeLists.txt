@@ -54,6 +54,12 @@ if(TARGET snell::geometry)
   target_link_libraries(lens_bench PRIVATE snell::geometry snell::core TBB::tbb snell_warnings)
   target_compile_definitions(lens_bench PRIVATE SNELL_SHARED_DATA="${SNELL_SHARED_DATA}"
                                                 SNELL_BENCH_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(TARGET snell::viz)  # --charts: issue 5 §5's PNG charts
+    target_link_libraries(lens_bench PRIVATE snell::viz)
+    target_compile_definitions(lens_bench PRIVATE SNELL_BENCH_HAVE_VIZ=1)
+  else()
+    target_compile_definitions(lens_bench PRIVATE SNELL_BENCH_HAVE_VIZ=0)
+  endif()
   if(SNELL_BUILD_TESTS)
     add_test(NAME lens_bench_quick COMMAND lens_bench --quick)
     set_tests_properties(lens_bench_quick PROPERTIES

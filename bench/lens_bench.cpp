@@ -2,7 +2,7 @@
 // the same lenses as meshes traced by the non-sequential tracer (§5).
 //
 //   lens_bench [--quick] [--rays N] [--rings N] [--data DIR] [--triplet FILE] [--csv FILE]
-//              [--no-meshes]   (part 1 only)
+//              [--charts PREFIX] [--no-meshes]   (part 1 only)
 //
 // 1. Throughput. An on-axis collimated beam (hexapolar pupil, about N rays, default 10⁶;
 //    --quick: 10⁴) through the triplet's 6 surfaces by trace_real_ray(), with 1 and 2 threads
@@ -19,13 +19,18 @@
 //    traced by the Tracer (refracted path only); each ray's escaped segment is intersected with the
 //    paraxial image plane, and the RMS spot radius about the centroid is compared with spot()'s
 //    (sequential, analytic). The analytic solids through the Tracer must agree with spot() to
-//    rounding: a cross-check of both. --csv FILE writes the mesh rows.
+//    rounding: a cross-check of both. --csv FILE writes the mesh rows; --charts PREFIX draws them
+//    (PREFIX-triangles.png: error against triangles; PREFIX-time.png: against trace time; each with
+//    its .csv; needs snell::viz and an X server, xvfb-run -a).
 #include <snell/core/error.hpp>
 #include <snell/core/lens_analysis.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/core/trace.hpp>
 #include <snell/geometry/lens_file.hpp>
 #include <snell/geometry/tessellate.hpp>
+#if SNELL_BENCH_HAVE_VIZ
+#include <snell/viz/chart.hpp>
+#endif
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -317,7 +322,20 @@ MeshRow trace_spot(const snell::Scene& scene, const std::vector<snell::SourceRay
   return row;
 }
 
-void meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) {
+/// One lens's meshes for the charts: (triangles, relative RMS error, trace ms) per tolerance, the
+/// analytic solids' trace time, and the coarsest meshes meeting 1e-3 and 1e-6 (0 triangles: none).
+struct MeshSeries {
+  std::string lens;
+  struct Point {
+    double triangles, rel_error, trace_ms;
+  };
+  std::vector<Point> points;
+  double analytic_trace_ms = 0;
+  std::size_t tri_1e3 = 0, tri_1e6 = 0;
+  double err_1e3 = 0, err_1e6 = 0;
+};
+
+MeshSeries meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) {
   const double wl = file.wavelength_um;
   const double z_image = snell::paraxial(file.lens, wl).z_image;
   const auto pupil = snell::with_unit_weights(snell::hexapolar(rings));
@@ -354,6 +372,9 @@ void meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) 
               a.trace_s * 1e3, a.arrived, a.rms, a_rel);
   if (csv) std::fprintf(csv, "%s,analytic,0,0,%.6e,%.6e,%d,%.17g,%.6e,0\n", file.name.c_str(),
                         a.build_s, a.trace_s, a.arrived, a.rms, a_rel);
+  MeshSeries series;
+  series.lens = file.name;
+  series.analytic_trace_ms = a.trace_s * 1e3;
 
   std::vector<double> tolerances{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
   if (quick) tolerances = {1e-2, 1e-3};
@@ -388,8 +409,16 @@ void meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) 
                           tolerance, triangles, m.build_s, m.trace_s, m.arrived, m.rms, m.rel_error,
                           m.displacement);
     const bool all = m.arrived == seq.rays;
-    if (all && m.rel_error <= 1e-3 && coarsest_1e3 == 0) coarsest_1e3 = tolerance, tri_1e3 = triangles;
-    if (all && m.rel_error <= 1e-6 && coarsest_1e6 == 0) coarsest_1e6 = tolerance, tri_1e6 = triangles;
+    if (all && m.rel_error <= 1e-3 && coarsest_1e3 == 0) {
+      coarsest_1e3 = tolerance, tri_1e3 = triangles;
+      series.tri_1e3 = triangles, series.err_1e3 = m.rel_error;
+    }
+    if (all && m.rel_error <= 1e-6 && coarsest_1e6 == 0) {
+      coarsest_1e6 = tolerance, tri_1e6 = triangles;
+      series.tri_1e6 = triangles, series.err_1e6 = m.rel_error;
+    }
+    if (m.rel_error > 0)  // a log chart: an exact match (never seen) would have no place on it
+      series.points.push_back({static_cast<double>(triangles), m.rel_error, m.trace_s * 1e3});
   }
   std::printf("\n");
   auto report = [](const char* what, double tol, std::size_t tri) {
@@ -399,7 +428,53 @@ void meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) 
   report("1e-3", coarsest_1e3, tri_1e3);
   report("1e-6", coarsest_1e6, tri_1e6);
   std::printf("\n");
+  return series;
 }
+
+#if SNELL_BENCH_HAVE_VIZ
+/// Issue 5 §5's charts: relative RMS-spot error against triangle count, and against trace time
+/// (the analytic solids' time as a vertical line), one series per lens; the coarsest meshes that
+/// meet 1e-3 and 1e-6 are marked. Written as PREFIX-triangles.png/.csv and PREFIX-time.png/.csv.
+void write_mesh_charts(const std::vector<MeshSeries>& lenses, const std::string& prefix) {
+  snell::Chart by_triangles, by_time;
+  by_triangles.title = "Lenses as meshes: RMS-spot error against triangle count";
+  by_triangles.x = {"triangles", snell::AxisScale::log};
+  by_triangles.y = {"relative RMS-spot error (vs analytic)", snell::AxisScale::log};
+  by_time.title = "Lenses as meshes: RMS-spot error against trace time (1 thread)";
+  by_time.x = {"trace time (ms)", snell::AxisScale::log};
+  by_time.y = by_triangles.y;
+  for (const MeshSeries& lens : lenses) {
+    if (lens.points.empty()) continue;
+    snell::ChartSeries& a = by_triangles.series.emplace_back();
+    snell::ChartSeries& b = by_time.series.emplace_back();
+    a.name = b.name = lens.lens;
+    for (const MeshSeries::Point& p : lens.points) {
+      a.points.emplace_back(p.triangles, p.rel_error);
+      b.points.emplace_back(p.trace_ms, p.rel_error);
+    }
+    if (lens.tri_1e3 > 0)
+      a.markers.push_back({lens.lens + ": coarsest within 1e-3", static_cast<double>(lens.tri_1e3), lens.err_1e3});
+    if (lens.tri_1e6 > 0)
+      a.markers.push_back({lens.lens + ": coarsest within 1e-6", static_cast<double>(lens.tri_1e6), lens.err_1e6});
+    b.markers.push_back({lens.lens + ": analytic solids", lens.analytic_trace_ms, 0,
+                         snell::ChartMarker::Kind::vertical_line});
+  }
+  if (by_triangles.series.empty()) return;
+  // The accuracy asked for, as a flat line across the triangle counts tried: how far off it is.
+  double lo = 1e300, hi = 0;
+  for (const snell::ChartSeries& s : by_triangles.series)
+    for (const auto& [x, y] : s.points) lo = std::min(lo, x), hi = std::max(hi, x);
+  snell::ChartSeries& target = by_triangles.series.emplace_back();
+  target.name = "1e-3 relative error (the accuracy asked for)";
+  target.points = {{lo, 1e-3}, {hi, 1e-3}};
+  target.style = snell::SeriesStyle::line;
+  snell::write_chart_csv(by_triangles, prefix + "-triangles.csv");
+  snell::write_chart_csv(by_time, prefix + "-time.csv");
+  snell::write_chart_png(by_triangles, prefix + "-triangles.png");
+  snell::write_chart_png(by_time, prefix + "-time.png");
+  std::printf("Charts: %s-triangles.png, %s-time.png (and .csv)\n", prefix.c_str(), prefix.c_str());
+}
+#endif
 
 }  // namespace
 
@@ -407,7 +482,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   long rays = 1'000'000;
   int rings = 20;
-  std::string data = SNELL_SHARED_DATA, triplet = SNELL_BENCH_DATA "/cooke_triplet.json", csv_path;
+  std::string data = SNELL_SHARED_DATA, triplet = SNELL_BENCH_DATA "/cooke_triplet.json", csv_path, charts;
   bool rays_set = false, rings_set = false, no_meshes = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
@@ -418,9 +493,10 @@ int main(int argc, char** argv) {
     else if (a == "--triplet" && i + 1 < argc) triplet = argv[++i];
     else if (a == "--csv" && i + 1 < argc) csv_path = argv[++i];
     else if (a == "--no-meshes") no_meshes = true;
+    else if (a == "--charts" && i + 1 < argc) charts = argv[++i];
     else {
       std::fprintf(stderr, "usage: lens_bench [--quick] [--rays N] [--rings N] [--data DIR] "
-                           "[--triplet FILE] [--csv FILE] [--no-meshes]\n");
+                           "[--triplet FILE] [--csv FILE] [--charts PREFIX] [--no-meshes]\n");
       return 2;
     }
   }
@@ -449,9 +525,16 @@ int main(int argc, char** argv) {
     }
     std::printf("## 2. Lenses as meshes: analytic LensShape solids and tessellate() meshes in the "
                 "Tracer (refracted path only), against sequential spot()\n\n");
-    meshes(singlet, rings, quick, csv);
-    meshes(cooke, rings, quick, csv);
+    const std::vector<MeshSeries> lenses{meshes(singlet, rings, quick, csv), meshes(cooke, rings, quick, csv)};
     if (csv) std::fclose(csv);
+    if (!charts.empty()) {
+#if SNELL_BENCH_HAVE_VIZ
+      write_mesh_charts(lenses, charts);
+#else
+      std::fprintf(stderr, "lens_bench: --charts needs snell::viz (built with SNELL_BUILD_VIZ=ON)\n");
+      return 1;
+#endif
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lens_bench: %s\n", e.what());
     return 1;
