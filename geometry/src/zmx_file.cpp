@@ -1,4 +1,4 @@
-// The Zemax .zmx reader (zmx_file.hpp; the subset is documented in docs/LENS_FILES.md).
+// The Zemax .zmx reader and writer (zmx_file.hpp; the subset is documented in docs/LENS_FILES.md).
 //
 // One pass over the lines: file-level keywords fill the system data, surface keywords (after a
 // `SURF n`) fill that surface; every keyword is either read, checked and skipped (metadata that
@@ -10,14 +10,21 @@
 #include <snell/geometry/zmx_file.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <sstream>
 #include <string_view>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace snell {
 namespace {
@@ -473,7 +480,187 @@ ZmxLens read(const std::string& path) {
   return z;
 }
 
+// ---- writing ------------------------------------------------------------------------------------
+
+// Seventeen significant digits: every double reads back bit for bit.
+std::string number17(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// The same dispersion formula, so the same index bit for bit wherever both are defined. The valid
+// range is not compared for a catalogue glass: a .zmx names the glass and the reader gives the
+// catalogue's range (the neutral JSON, which has no range field, assumes 0.3-2.5 µm).
+bool same_formula(const Medium& a, const Medium& b, bool compare_range = true) {
+  return std::strcmp(a.model_name(), b.model_name()) == 0 && a.coefficients() == b.coefficients() &&
+         a.sellmeier_c_um2() == b.sellmeier_c_um2() && a.powers() == b.powers() &&
+         a.constant_index() == b.constant_index() &&
+         (!compare_range || (a.valid_range().min_um == b.valid_range().min_um &&
+                             a.valid_range().max_um == b.valid_range().max_um));
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool is_air(const Medium& m) {
+  const std::string low = lower(m.name());
+  return m.is_constant() && m.constant_index() == 1 && (low == "air" || low == "vacuum");
+}
+
+// The GLAS line for m ("" for air), or a throw naming `where`.
+std::string glas_line(const Medium& m, const std::string& who, const std::string& where) {
+  if (is_air(m)) return "";
+  const std::string& name = m.name();
+  // A model glass (model_glass()'s name and formula) or a constant index: ___BLANK n_d V_d.
+  double n_d = 0, v_d = 0;
+  char tail = 0;
+  if (m.is_constant())
+    return "GLAS ___BLANK 1 0 " + format_number(m.constant_index()) + " 0 0 0 0 0 0";
+  if (std::strcmp(m.model_name(), "cauchy") == 0 &&
+      std::sscanf(name.c_str(), "model n_d %lf V_d %lf%c", &n_d, &v_d, &tail) == 2) {
+    try {
+      if (same_formula(model_glass(n_d, v_d), m))
+        return "GLAS ___BLANK 1 0 " + format_number(n_d) + " " + format_number(v_d) + " 0 0 0 0 0 0";
+    } catch (const InvalidInput&) {
+    }
+  }
+  bool catalogue = false;
+  if (!name.empty() && name.find_first_of(" \t") == std::string::npos && lower(name) != "___blank" &&
+      lower(name) != "mirror" && lower(name) != "air") {
+    try {
+      const Medium c = material(name);
+      catalogue = c.name() == name && same_formula(c, m, false);
+    } catch (const InvalidInput&) {
+    }
+  }
+  if (!catalogue)
+    throw InvalidInput(who + where + ": medium '" + name + "' (" + m.model_name() +
+                       ") cannot be named in a .zmx: it is not snell's catalogue glass of that name "
+                       "(docs/MATERIALS.md), a model glass or a constant index (write a .lens instead)");
+  return "GLAS " + name + " 0 0 0 0 0 0 0 0 0 0";
+}
+
+void write_atomically(const std::string& text, const std::string& path) {
+  auto fail = [&](const std::string& what) { throw InvalidInput(path + ": cannot write: " + what); };
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) fail(std::strerror(errno));
+  ::fchmod(fd, 0644);  // mkstemp creates 0600; a lens file is an ordinary document
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string e = std::strerror(errno);
+      ::close(fd), std::remove(tmp.c_str());
+      fail(e);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const std::string e = std::strerror(errno);
+    std::remove(tmp.c_str());
+    fail(e);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string e = std::strerror(errno);
+    std::remove(tmp.c_str());
+    fail(e);
+  }
+}
+
 }  // namespace
+
+std::string format_zmx(const ZmxLens& z) {
+  const LensFile& f = z.file;
+  const std::string who = "write_zmx: " + f.name + ": ";
+  if (f.lens.surfaces.empty()) throw InvalidInput(who + "no surface");
+  if (f.fields.empty()) throw InvalidInput(who + "no field");
+  for (const Field& field : f.fields)
+    if (field.kind != f.fields.front().kind)
+      throw InvalidInput(who + "fields mix angles and object heights (FTYP gives one kind)");
+  const bool heights = f.fields.front().kind == Field::Kind::object_height;
+  if (heights && !std::isfinite(f.lens.object_distance))
+    throw InvalidInput(who + "object heights with the object at infinity");
+  if (f.stop_surface < 1 || f.stop_surface > static_cast<int>(f.lens.surfaces.size()))
+    throw InvalidInput(who + "stop surface " + std::to_string(f.stop_surface) + " is not a surface number");
+  std::vector<WeightedWavelength> wavelengths = z.wavelengths;
+  int primary = z.primary_wavelength;
+  if (wavelengths.empty()) wavelengths = {{f.wavelength_um, 1.0}}, primary = 1;
+  if (primary < 1 || primary > static_cast<int>(wavelengths.size()) ||
+      wavelengths[static_cast<std::size_t>(primary - 1)].um != f.wavelength_um)
+    throw InvalidInput(who + "the primary wavelength is not file.wavelength_um");
+  auto finite = [&](double x, const std::string& what) {
+    if (!std::isfinite(x)) throw InvalidInput(who + what + " is not finite");
+    return format_number(x);
+  };
+
+  std::string out = "VERS 190513 80 123457\nMODE SEQ\n";
+  std::string name = f.name;
+  for (char& ch : name)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  const auto first = name.find_first_not_of(" \t");
+  if (first != std::string::npos) out += "NAME " + name.substr(first) + "\n";
+  out += "NOTE 0 Written by snell (write_zmx)\n";
+  out += "UNIT MM X W X CM MR CPMM\n";
+  if (z.f_number) out += "FNUM " + finite(*z.f_number, "f-number") + " 0\n";
+  else out += "ENPD " + finite(f.entrance_pupil_diameter, "entrance-pupil diameter") + "\n";
+  out += "FTYP " + std::string(heights ? "1" : "0") + " 0 " + std::to_string(f.fields.size()) + " " +
+         std::to_string(wavelengths.size()) + " 0 0 0\n";
+  std::string xfln = "XFLN", yfln = "YFLN";
+  for (const Field& field : f.fields) {
+    xfln += " 0";
+    yfln += " " + finite(field.value, heights ? "object height" : "field angle");
+  }
+  out += xfln + "\n" + yfln + "\n";
+  for (std::size_t i = 0; i < wavelengths.size(); ++i)
+    out += "WAVM " + std::to_string(i + 1) + " " + finite(wavelengths[i].um, "wavelength") + " " +
+           finite(wavelengths[i].weight, "wavelength weight") + "\n";
+  out += "PWAV " + std::to_string(primary) + "\n";
+
+  // SURF 0, the object.
+  out += "SURF 0\n  TYPE STANDARD\n  CURV 0.0\n";
+  out += "  DISZ " + (std::isinf(f.lens.object_distance) ? std::string("INFINITY")
+                                                        : finite(f.lens.object_distance, "object distance")) + "\n";
+  const std::string object_glas = glas_line(f.lens.object_medium, who, "the object medium");
+  if (!object_glas.empty()) out += "  " + object_glas + "\n";
+  out += "  DIAM 0 0 0 0 1 \"\"\n";
+  for (std::size_t i = 0; i < f.lens.surfaces.size(); ++i) {
+    const SequentialSurface& s = f.lens.surfaces[i];
+    const std::string where = "surface " + std::to_string(i + 1);
+    if (s.aspheric.size() > 7) throw InvalidInput(who + where + ": more than 7 aspheric coefficients (PARM 2 … 8)");
+    if (!std::isfinite(s.curvature)) throw InvalidInput(who + where + " curvature is not finite");
+    out += "SURF " + std::to_string(i + 1) + "\n";
+    if (static_cast<int>(i) + 1 == f.stop_surface) out += "  STOP\n";
+    out += std::string("  TYPE ") + (s.aspheric.empty() ? "STANDARD" : "EVENASPH") + "\n";
+    out += "  CURV " + number17(s.curvature) + "\n";
+    out += "  CONI " + finite(s.conic, where + " conic") + "\n";
+    if (!s.aspheric.empty()) {
+      out += "  PARM 1 0\n";
+      for (std::size_t k = 0; k < s.aspheric.size(); ++k)
+        out += "  PARM " + std::to_string(k + 2) + " " + finite(s.aspheric[k], where + " aspheric coefficient") + "\n";
+    }
+    out += "  DISZ " + finite(s.thickness, where + " thickness") + "\n";
+    const std::string glas = glas_line(s.medium_after, who, where);
+    if (!glas.empty()) out += "  " + glas + "\n";
+    const std::string sd = finite(s.semi_diameter, where + " semi-diameter");
+    out += s.semi_diameter > 0 ? "  DIAM " + sd + " 1 0 0 1 \"\"\n" : "  DIAM 0 0 0 0 1 \"\"\n";
+  }
+  out += "SURF " + std::to_string(f.lens.surfaces.size() + 1) + "\n  TYPE STANDARD\n  CURV 0.0\n  DISZ 0\n"
+         "  DIAM 0 0 0 0 1 \"\"\n";
+  return out;
+}
+
+void write_zmx(const ZmxLens& lens, const std::string& path) { write_atomically(format_zmx(lens), path); }
+
+void write_zmx(const LensFile& file, const std::string& path) {
+  ZmxLens z;
+  z.file = file;
+  write_zmx(z, path);
+}
 
 ZmxLens read_zmx(const std::string& path) { return read(path); }
 

@@ -15,9 +15,11 @@ snell_add_test(lens_file_test SOURCES lens_file_test.cpp LIBS snell::geometry nl
 snell_add_test(tessellate_test SOURCES tessellate_test.cpp LIBS snell::geometry)
 snell_add_test(prism_tumbler_test SOURCES prism_tumbler_test.cpp LIBS snell::geometry)
 snell_add_test(scene_file_test SOURCES scene_file_test.cpp LIBS snell::geometry)
-# Zemax .zmx files: the hand-written ones in data/, checked against ../shared/data/lenses/.
+# Zemax .zmx files: the hand-written ones in data/, checked against ../shared/data/lenses/; the
+# writer's round trips (the .zmx files in data/, the Cooke triplet of bench/data).
 snell_add_test(zmx_file_test SOURCES zmx_file_test.cpp LIBS snell::geometry nlohmann_json::nlohmann_json)
-target_compile_definitions(zmx_file_test PRIVATE SNELL_ZMX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(zmx_file_test PRIVATE SNELL_ZMX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SNELL_BENCH_DATA="${PROJECT_SOURCE_DIR}/bench/data")
 # snell's own .lens format: the hand-typed singlet in data/, round trips through the writer (the
 # Cooke triplet of bench/data, the .zmx files in data/), and the error messages.
 snell_add_test(snell_lens_file_test SOURCES snell_lens_file_test.cpp LIBS snell::geometry nlohmann_json::nlohmann_json)

@@ -2,7 +2,9 @@
 // (../shared/data/lenses/singlet_nbk7_f100.json) written by hand as Zemax would write it; it must
 // give the same SequentialLens as the neutral reader and the reference figures of
 // singlet_nbk7_f100.reference.json to the tolerances of lens_file_test.cpp. Errors are checked on
-// copies of it with one line changed, so that the line each message names is known.
+// copies of it with one line changed, so that the line each message names is known. The writer
+// (write_zmx) is checked by round trips that must be bit for bit.
+#include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/lens_file.hpp>
 #include <snell/geometry/zmx_file.hpp>
@@ -14,6 +16,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -279,3 +282,111 @@ TEST(ZmxFile, AFiniteObjectWithObjectHeights) {
 }
 
 }  // namespace
+
+// ---- write_zmx: read_zmx(write_zmx(x)) == x, bit for bit ---------------------------------------
+
+namespace {
+
+std::string temp(const std::string& name) { return ::testing::TempDir() + "snell_zmx_" + name; }
+
+// Every number of every surface bit for bit, the media's names and indices, and the system data.
+void expect_same_zmx(const snell::ZmxLens& a, const snell::ZmxLens& b) {
+  EXPECT_EQ(a.file.name, b.file.name);
+  EXPECT_EQ(a.file.wavelength_um, b.file.wavelength_um);
+  EXPECT_EQ(a.file.entrance_pupil_diameter, b.file.entrance_pupil_diameter);
+  EXPECT_EQ(a.file.fields, b.file.fields);
+  EXPECT_EQ(a.file.stop_surface, b.file.stop_surface);
+  EXPECT_EQ(a.file.lens.object_distance, b.file.lens.object_distance);
+  EXPECT_EQ(a.f_number, b.f_number);
+  EXPECT_EQ(a.primary_wavelength, b.primary_wavelength);
+  ASSERT_EQ(a.wavelengths.size(), b.wavelengths.size());
+  for (std::size_t i = 0; i < a.wavelengths.size(); ++i) {
+    EXPECT_EQ(a.wavelengths[i].um, b.wavelengths[i].um);
+    EXPECT_EQ(a.wavelengths[i].weight, b.wavelengths[i].weight);
+  }
+  expect_same_lens(a.file.lens, b.file.lens);
+  for (std::size_t i = 0; i < a.file.lens.surfaces.size(); ++i) {
+    EXPECT_EQ(a.file.lens.surfaces[i].aspheric, b.file.lens.surfaces[i].aspheric) << "surface " << i + 1;
+    EXPECT_EQ(a.file.lens.surfaces[i].medium_after.model_name(),
+              std::string(b.file.lens.surfaces[i].medium_after.model_name())) << "surface " << i + 1;
+  }
+}
+
+snell::ZmxLens round_trip(const snell::ZmxLens& z, const std::string& name) {
+  const std::string path = temp(name);
+  snell::write_zmx(z, path);
+  return snell::read_zmx(path);
+}
+
+}  // namespace
+
+TEST(ZmxWrite, SingletRoundTripsBitForBit) {
+  const snell::ZmxLens z = snell::read_zmx(data("singlet_nbk7_f100.zmx"));
+  const snell::ZmxLens back = round_trip(z, "singlet.zmx");
+  expect_same_zmx(z, back);
+  // Written again, the text is the same: the writer is a fixed point of the reader.
+  EXPECT_EQ(snell::format_zmx(back), snell::format_zmx(z));
+  // No temporary file is left beside it.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(temp("singlet.zmx")).parent_path()))
+    files += e.path().filename().string().rfind("snell_zmx_singlet.zmx.tmp", 0) == 0;
+  EXPECT_EQ(files, 0);
+}
+
+TEST(ZmxWrite, AsphereInModelGlassWithFnumRoundTripsBitForBit) {
+  const snell::ZmxLens z = snell::read_zmx(data("asphere_model_glass_fnum.zmx"));
+  ASSERT_FALSE(z.file.lens.surfaces.front().aspheric.empty() && z.file.lens.surfaces.back().aspheric.empty());
+  const snell::ZmxLens back = round_trip(z, "asphere.zmx");
+  expect_same_zmx(z, back);
+  EXPECT_NE(snell::format_zmx(z).find("EVENASPH"), std::string::npos);
+  EXPECT_NE(snell::format_zmx(z).find("FNUM"), std::string::npos);
+}
+
+// A curvature that no short decimal gives (1/R for an awkward R, and a design's output) survives;
+// a constant index and a finite object with object heights too.
+TEST(ZmxWrite, AwkwardCurvatureConstantIndexAndFiniteObject) {
+  snell::ZmxLens z = snell::read_zmx(data("singlet_nbk7_f100.zmx"));
+  z.file.lens.surfaces[0].curvature = 1 / 97.123456789012345;
+  z.file.lens.surfaces[1].curvature = -0.0098765432109876543;
+  z.file.lens.surfaces[1].conic = -2.2500000000000004;
+  z.file.lens.surfaces[0].medium_after = snell::Medium::constant(1.5, "model n_d 1.5 V_d 0");
+  z.file.lens.object_distance = 300;
+  z.file.fields = {snell::Field::object_height(0), snell::Field::object_height(12.5)};
+  expect_same_zmx(z, round_trip(z, "awkward.zmx"));
+}
+
+// The Cooke triplet of bench/data: N-SF5 is the catalogue's and is written by name; N-LAK9 is
+// not in snell's catalogue, so the writer refuses it, naming it (a .zmx names glasses, it holds
+// no formula). With N-LAK9 as the model glass of its n_d and V_d, the rest round trips bit for bit.
+TEST(ZmxWrite, CookeTripletRefusesAGlassItCannotNameAndRoundTripsWithAModelGlass) {
+  snell::ZmxLens z;
+  z.file = snell::read_neutral_lens(std::string(SNELL_BENCH_DATA) + "/cooke_triplet.json");
+  try {
+    snell::format_zmx(z);
+    ADD_FAILURE() << "N-LAK9 (not in the catalogue) was written";
+  } catch (const snell::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("surface 1: medium 'N-LAK9'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot be named in a .zmx"), std::string::npos) << e.what();
+  }
+  for (snell::SequentialSurface& s : z.file.lens.surfaces)
+    if (s.medium_after.name() == "N-LAK9") s.medium_after = snell::model_glass(1.691, 54.71);
+  const std::string text = snell::format_zmx(z);
+  EXPECT_NE(text.find("GLAS N-SF5 "), std::string::npos);
+  EXPECT_NE(text.find("GLAS ___BLANK 1 0 1.691 54.71 "), std::string::npos);
+  snell::ZmxLens back = round_trip(z, "cooke.zmx");
+  // The JSON has one wavelength; the .zmx says it as WAVM 1 with weight 1.
+  ASSERT_EQ(back.wavelengths.size(), 1u);
+  EXPECT_EQ(back.wavelengths[0].um, z.file.wavelength_um);
+  back.wavelengths.clear();
+  expect_same_zmx(z, back);
+}
+
+TEST(ZmxWrite, UnwritablePathIsNamed) {
+  const snell::ZmxLens z = snell::read_zmx(data("singlet_nbk7_f100.zmx"));
+  try {
+    snell::write_zmx(z, temp("no_such_dir/x.zmx"));
+    ADD_FAILURE() << "wrote into a directory that does not exist";
+  } catch (const snell::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_dir/x.zmx: cannot write"), std::string::npos) << e.what();
+  }
+}
