@@ -15,6 +15,7 @@ add_executable(snell
   cmd_refract.cpp
   cmd_intersect.cpp
   cmd_lens.cpp
+  cmd_design.cpp
   cmd_materials.cpp
   cmd_scene.cpp)      # trace, view, demo
 target_compile_definitions(snell PRIVATE SNELL_VERSION="${PROJECT_VERSION}")
@@ -26,6 +27,14 @@ if(TARGET snell::geometry)
   target_compile_definitions(snell PRIVATE SNELL_CLI_HAVE_GEOMETRY=1)
 else()
   target_compile_definitions(snell PRIVATE SNELL_CLI_HAVE_GEOMETRY=0)
+endif()
+# `snell design` optimises a lens through snell::design (and reads it through geometry); without it
+# (SNELL_BUILD_DESIGN=OFF) the command exists but says so and exits with status 2.
+if(TARGET snell::design)
+  target_link_libraries(snell PRIVATE snell::design)
+  target_compile_definitions(snell PRIVATE SNELL_CLI_HAVE_DESIGN=1)
+else()
+  target_compile_definitions(snell PRIVATE SNELL_CLI_HAVE_DESIGN=0)
 endif()
 # `snell trace`, `view` and `demo` draw through snell::viz (and read scenes through geometry).
 if(TARGET snell::viz)

@@ -6,6 +6,7 @@
 #include <snell/core/lens_analysis.hpp>
 #include <snell/core/sequential.hpp>
 #if SNELL_CLI_HAVE_GEOMETRY
+#include "lens_read.hpp"  // read_lens: .lens, .zmx or neutral JSON
 #include <snell/geometry/lens_file.hpp>
 #include <snell/geometry/snell_lens_file.hpp>
 #include <snell/geometry/zmx_file.hpp>
@@ -17,7 +18,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -49,29 +49,6 @@ constexpr std::string_view usage =
     "unreadable lens file\n";
 
 constexpr int kRings = 20;
-
-#if SNELL_CLI_HAVE_GEOMETRY
-// By extension, case-insensitive: .zmx is Zemax, .lens snell's own format, anything else the
-// neutral JSON form. The wavelengths (and f-number) the JSON has no field for come along.
-SnellLens read_lens(const std::string& path) {
-  const auto dot = path.find_last_of("./");
-  std::string ext = dot != std::string::npos && path[dot] == '.' ? path.substr(dot) : "";
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".lens") return read_snell_lens(path);
-  SnellLens z;
-  if (ext == ".zmx") {
-    ZmxLens zmx = read_zmx(path);
-    z.file = std::move(zmx.file);
-    z.wavelengths = std::move(zmx.wavelengths);
-    z.primary_wavelength = zmx.primary_wavelength;
-    z.f_number = zmx.f_number;
-  } else {
-    z.file = read_neutral_lens(path);
-  }
-  return z;
-}
-
-#endif
 
 }  // namespace
 

@@ -17,6 +17,7 @@ constexpr Command commands[] = {
     {"refract", "refract rays read as JSON lines on stdin, one JSON line out per line in", refract_main},
     {"intersect", "trace rays read as JSON lines on stdin against a mesh file, one JSON line out per ray", intersect_main},
     {"lens", "a lens prescription with its paraxial figures and per-field spot figures", lens_main},
+    {"design", "optimise a lens (curvatures, conics, aspheres, thicknesses) for its spot, write .lens/.zmx", design_main},
     {"demo", "trace the built-in scenes into ./snell-out/ (PNG pictures, VTM/VTP for ParaView)", demo_main},
     {"trace", "trace a scene file (or a built-in scene): summary, PNG, VTP, VTM", trace_main},
     {"view", "trace a scene and show it in an interactive window", view_main},

@@ -288,3 +288,86 @@ if(SNELL_BUILD_GEOMETRY)
             -DOUTPUT=${out}/lens_missing.txt -DEXPECT_RC=2 "-DSTDERR_REGEX=no_such_lens.json: cannot read"
             -P ${run_snell})
 endif()
+
+# snell design (needs snell::design): oracle (b) of docs/DESIGN.md, a plano-convex lens in n = 1.5
+# whose back conic recovers K = -n^2 = -2.25 to ~1e-14 with the RMS spot at the rounding floor;
+# the table says the same; --out writes the .lens and the .zmx, which snell lens reads back with a
+# spot at the rounding floor on the paraxial image plane; --spot (and --layout with a display)
+# writes before and after pictures; one iteration is not convergence (status 1); the Cooke
+# triplet's N-LAK9, not in the catalogue, cannot be named in a .zmx (status 1, the .lens is still
+# written); bad --vary specs and hinge specs exit 2 naming the argument.
+if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
+  set(oracle_b ${data}/plano_convex_oracle_b.lens)
+  add_test(NAME snell_design_oracle_b_json
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--json" -DOUTPUT=${out}/design_oracle_b.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"final_rms_mm\":[0-9.]+e-1[0-9],.*\"merit\":\\{\"arms\":6,.*\"z_image_mm\":10[34]\\.[0-9]*\\}.*\"surfaces\":\\[\\{\"aspheric\":\\[\\],\"conic\":0\\.0,.*\\{\"aspheric\":\\[\\],\"conic\":-2\\.2(50000000000|49999999999)[0-9]*,.*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,"
+            "-DSTDERR_REGEX=lens design: CONVERGENCE" -P ${run_snell})
+  add_test(NAME snell_design_oracle_b_table
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic:-3:0;--efl;100" -DOUTPUT=${out}/design_oracle_b.txt -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=2:conic \\[-3, 0\\] +0 +-2\\.2(50000000000|49999999999)[0-9]*\n.*RMS spot radius mm +[0-9.]+e-0[0-9] +[0-9.]+e-1[0-9]\n +EFL mm +100 +100\n.*convergence after"
+            -P ${run_snell})
+  set(design_out ${out}/design_oracle_b_out)
+  set(design_pictures ${out}/design_spot-before.png ${out}/design_spot-after.png)
+  add_test(NAME snell_design_out
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--out;${design_out};--spot;${out}/design_spot.png"
+            -DOUTPUT=${out}/design_out.txt -DEXPECT_RC=0 "-DSTDOUT_REGEX=wrote .*design_oracle_b_out\\.lens\n.*wrote .*design_oracle_b_out\\.zmx"
+            "-DEXPECT_FILES=${design_out}.lens;${design_out}.zmx;${design_pictures}" -P ${run_snell})
+  set_tests_properties(snell_design_out PROPERTIES FIXTURES_SETUP snell_design_written)
+  foreach(ext lens zmx)
+    add_test(NAME snell_design_out_reads_back_${ext}
+      COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${design_out}.${ext} -DOPTION=--json
+              -DOUTPUT=${out}/design_out_${ext}.json -DEXPECT_RC=0
+              "-DSTDOUT_REGEX=\"efl_mm\":(100\\.0|99\\.9999999999)[0-9]*,.*\"fields\":\\[\\{\"angle_deg\":0\\.0,.*\"rms_radius_chief_mm\":[0-9.]+e-1[0-9],"
+              -P ${run_snell})
+    set_tests_properties(snell_design_out_reads_back_${ext} PROPERTIES FIXTURES_REQUIRED snell_design_written)
+  endforeach()
+  if(TARGET snell::viz)
+    add_test(NAME snell_design_layout
+      COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+              "-DOPTION=--vary;2:conic;--layout;${out}/design_layout.png"
+              -DOUTPUT=${out}/design_layout.txt -DEXPECT_RC=0 -DEXPECT_RC_WITHOUT_DISPLAY=1
+              "-DEXPECT_FILES_WITH_DISPLAY=${out}/design_layout-before.png;${out}/design_layout-after.png"
+              -P ${run_snell})
+  endif()
+  add_test(NAME snell_design_no_convergence
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--max-iterations;1;--json" -DOUTPUT=${out}/design_no_convergence.json
+            -DEXPECT_RC=1 "-DSTDOUT_REGEX=\"termination\":\"no_convergence\"" -P ${run_snell})
+  add_test(NAME snell_design_zmx_refuses_glass
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
+            -DARG=${CMAKE_SOURCE_DIR}/bench/data/cooke_triplet.json
+            "-DOPTION=--vary;6:radius;--out;${out}/design_cooke" -DOUTPUT=${out}/design_cooke.txt -DEXPECT_RC=1
+            "-DSTDERR_REGEX=--out .*design_cooke\\.zmx: write_zmx: .*surface 1: medium 'N-LAK9'.*cannot be named in a \\.zmx"
+            "-DEXPECT_FILES=${out}/design_cooke.lens" -P ${run_snell})
+  foreach(bad "0:conic|--vary 0:conic: surface 0 is not one of the lens's surfaces 1 to 2"
+              "3:conic|--vary 3:conic: surface 3 is not one"
+              "2:kurvature|--vary 2:kurvature: unknown parameter 'kurvature'"
+              "1:a5|--vary 1:a5: unknown parameter 'a5'"
+              "2:thickness|--vary 2:thickness: the thickness of the last surface"
+              "x:conic|--vary x:conic: surface 'x' is not an integer"
+              "2:conic:0:-3|--vary 2:conic:0:-3: bounds 0:-3 are not an interval"
+              "1:radius:-10:10|--vary 1:radius:-10:10: radius bounds must both be finite")
+    string(REPLACE "|" ";" pair "${bad}")
+    list(GET pair 0 spec)
+    list(GET pair 1 message)
+    string(MAKE_C_IDENTIFIER "${spec}" id)
+    add_test(NAME snell_design_bad_vary_${id}
+      COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+              "-DOPTION=--vary;${spec}" -DOUTPUT=${out}/design_bad_${id}.txt -DEXPECT_RC=2
+              "-DSTDERR_REGEX=${message}" -P ${run_snell})
+  endforeach()
+  add_test(NAME snell_design_bad_hinge
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--min-edge;2:1@5" -DOUTPUT=${out}/design_bad_hinge.txt -DEXPECT_RC=2
+            "-DSTDERR_REGEX=--min-edge 2:1@5: surface 2: a thickness hinge needs a gap after it" -P ${run_snell})
+  add_test(NAME snell_design_no_vary
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            -DOUTPUT=${out}/design_no_vary.txt -DEXPECT_RC=2 "-DSTDERR_REGEX=no variable" -P ${run_snell})
+  add_test(NAME snell_design_missing_file
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/no_such_lens.lens
+            "-DOPTION=--vary;1:conic" -DOUTPUT=${out}/design_missing.txt -DEXPECT_RC=2
+            "-DSTDERR_REGEX=no_such_lens.lens: cannot read" -P ${run_snell})
+endif()

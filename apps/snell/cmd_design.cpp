@@ -1,0 +1,604 @@
+// snell design LENS --vary S:PARAM[:LO:HI] ... [options]: optimise a lens prescription with
+// snell::design's optimize_lens and write the result (docs/CLI.md, "snell design").
+#include "commands.hpp"
+
+#include <snell/core/error.hpp>
+#include <snell/core/lens_analysis.hpp>
+#include <snell/core/real_ray.hpp>
+#include <snell/core/sequential.hpp>
+#if SNELL_CLI_HAVE_GEOMETRY
+#include "lens_read.hpp"
+#include <snell/geometry/lens_file.hpp>
+#include <snell/geometry/snell_lens_file.hpp>
+#include <snell/geometry/zmx_file.hpp>
+#endif
+#if SNELL_CLI_HAVE_DESIGN
+#include <snell/design/lens_design.hpp>
+#include <snell/design/paraxial_residual.hpp>
+#endif
+#if SNELL_CLI_HAVE_GEOMETRY && SNELL_CLI_HAVE_VIZ
+#include "lens_pictures.hpp"
+#endif
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace snell::cli {
+namespace {
+
+constexpr std::string_view usage =
+    "usage: snell design LENS --vary S:PARAM[:LO:HI] [--vary ...] [options]\n\n"
+    "Optimises a lens (.lens, .zmx or neutral JSON, as snell lens reads) with snell::design's\n"
+    "optimize_lens (Ceres Levenberg-Marquardt, exact derivatives through the real-ray trace) and\n"
+    "prints the variables and figures before and after. Default merit: the RMS spot radius of the\n"
+    "on-axis collimated beam of the file's entrance-pupil diameter, at its primary wavelength, on\n"
+    "the fixed image plane at the paraxial focus of the start lens (Gaussian-quadrature pupil).\n\n"
+    "variables (at least one):\n"
+    "  --vary S:PARAM[:LO:HI]  S the surface number (1-based); PARAM radius, curvature, conic,\n"
+    "                thickness (the gap after S; not the last surface's), a4, a6, ..., a16;\n"
+    "                optional bounds, either may be empty: 2:conic:-3:0, 3:thickness:1:, 1:a4::0\n"
+    "                (radius bounds: both finite, of one sign)\n"
+    "merit and operands:\n"
+    "  --image-z Z         the image plane at z = Z mm from surface 1 (default: paraxial focus)\n"
+    "  --field DEG         the merit's field angle (default 0: on axis)\n"
+    "  --rings N --arms N  the Gaussian-quadrature pupil (default 4 rings, 6 arms)\n"
+    "  --ray-weight W      weight of the ray merit (default 1; 0 = operands only, no rays)\n"
+    "  --efl F[:W]         EFL target F mm, weight W (default 1)\n"
+    "  --seidel-spherical[=W]  minimise Seidel's S_I (weight W, default 1)\n"
+    "  --min-centre S:T[:W], --max-centre S:T[:W]\n"
+    "                      the centre thickness after surface S at least / at most T mm (hinge,\n"
+    "                      weight W, default 1000)\n"
+    "  --min-edge S:T@H[:W], --max-edge S:T@H[:W]\n"
+    "                      the same for the edge thickness at height H mm\n"
+    "  --max-iterations N  Ceres' limit (default 50)\n"
+    "output:\n"
+    "  --out PREFIX    write the optimised lens to PREFIX.lens (exact) and PREFIX.zmx\n"
+    "  --spot PNG      spot diagrams before and after (PNG with -before / -after before .png)\n"
+    "  --layout PNG    layouts before and after (needs an X server: xvfb-run -a)\n"
+    "  --json          the report as one JSON object (17-digit numbers)\n\n"
+    "exit status: 0 converged, 1 no convergence, solver failure or a file that could not be\n"
+    "written, 2 bad arguments or unreadable lens\n";
+
+int usage_error(const std::string& what) {
+  std::fprintf(stderr, "snell design: %s\n(see 'snell design --help')\n", what.c_str());
+  return exit_usage;
+}
+
+std::optional<double> parse_double(std::string_view s) {
+  if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
+  if (s == "inf") return std::numeric_limits<double>::infinity();
+  if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  double x = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (ec != std::errc() || end != s.data() + s.size() || s.empty()) return std::nullopt;
+  return x;
+}
+
+std::optional<int> parse_int(std::string_view s) {
+  int x = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (ec != std::errc() || end != s.data() + s.size() || s.empty()) return std::nullopt;
+  return x;
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> out;
+  for (;;) {
+    const auto at = s.find(sep);
+    out.push_back(s.substr(0, at));
+    if (at == std::string_view::npos) return out;
+    s.remove_prefix(at + 1);
+  }
+}
+
+// The shortest text that reads back as x (17 digits when it needs them); "inf" for a flat radius.
+std::string shortest(double x) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return ec == std::errc() ? std::string(buf, end) : std::string("?");
+}
+
+// "spot.png" -> "spot-before.png"; no extension: "spot" -> "spot-before.png".
+std::string with_suffix(const std::string& png, const std::string& suffix) {
+  const auto dot = png.find_last_of("./");
+  if (dot != std::string::npos && png[dot] == '.') return png.substr(0, dot) + "-" + suffix + png.substr(dot);
+  return png + "-" + suffix + ".png";
+}
+
+#if SNELL_CLI_HAVE_GEOMETRY && SNELL_CLI_HAVE_DESIGN
+
+// One --vary, as typed, and what it means.
+struct VarySpec {
+  std::string text;
+  LensVariable variable;
+  bool radius = false;  // reported (and bounded) as a radius, varied as the curvature
+};
+
+// The value a variable has in `lens` (a radius as 1/c; inf for a flat surface).
+double value_of(const SequentialLens& lens, const VarySpec& v) {
+  const SequentialSurface& s = lens.surfaces[static_cast<std::size_t>(v.variable.surface - 1)];
+  switch (v.variable.parameter) {
+    case LensParameter::curvature:
+      return v.radius ? (s.curvature == 0 ? std::numeric_limits<double>::infinity() : 1 / s.curvature) : s.curvature;
+    case LensParameter::conic: return s.conic;
+    case LensParameter::thickness: return s.thickness;
+    case LensParameter::aspheric: {
+      const auto k = static_cast<std::size_t>((v.variable.order - 4) / 2);
+      return k < s.aspheric.size() ? s.aspheric[k] : 0.0;
+    }
+  }
+  return 0;
+}
+
+// Parses S:PARAM[:LO:HI] against a lens of n surfaces; "" on success, else what is wrong.
+std::string parse_vary(std::string_view text, int n, VarySpec& out) {
+  out.text = std::string(text);
+  const std::vector<std::string_view> parts = split(text, ':');
+  if (parts.size() != 2 && parts.size() != 4) return "expected S:PARAM or S:PARAM:LO:HI";
+  const std::optional<int> s = parse_int(parts[0]);
+  if (!s) return "surface '" + std::string(parts[0]) + "' is not an integer";
+  if (*s < 1 || *s > n)
+    return "surface " + std::to_string(*s) + " is not one of the lens's surfaces 1 to " + std::to_string(n);
+  out.variable.surface = *s;
+  const std::string_view p = parts[1];
+  if (p == "radius" || p == "curvature") {
+    out.variable.parameter = LensParameter::curvature;
+    out.radius = p == "radius";
+  } else if (p == "conic") {
+    out.variable.parameter = LensParameter::conic;
+  } else if (p == "thickness") {
+    if (*s == n)
+      return "the thickness of the last surface (" + std::to_string(n) +
+             ") is the image distance, which the merit fixes (--image-z); not a variable";
+    out.variable.parameter = LensParameter::thickness;
+  } else if (p.size() >= 2 && (p[0] == 'a' || p[0] == 'A') && parse_int(p.substr(1)) &&
+             *parse_int(p.substr(1)) >= 4 && *parse_int(p.substr(1)) <= 16 && *parse_int(p.substr(1)) % 2 == 0) {
+    out.variable.parameter = LensParameter::aspheric;
+    out.variable.order = *parse_int(p.substr(1));
+  } else {
+    return "unknown parameter '" + std::string(p) + "' (radius, curvature, conic, thickness, a4, a6, ..., a16)";
+  }
+  if (parts.size() == 4) {
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    if (!parts[2].empty()) {
+      const auto x = parse_double(parts[2]);
+      if (!x || std::isnan(*x)) return "lower bound '" + std::string(parts[2]) + "' is not a number";
+      lo = *x;
+    }
+    if (!parts[3].empty()) {
+      const auto x = parse_double(parts[3]);
+      if (!x || std::isnan(*x)) return "upper bound '" + std::string(parts[3]) + "' is not a number";
+      hi = *x;
+    }
+    if (!(lo < hi)) return "bounds " + std::string(parts[2]) + ":" + std::string(parts[3]) + " are not an interval (lower < upper)";
+    if (out.radius && (parts[2].empty() || parts[3].empty() || !std::isfinite(lo) || !std::isfinite(hi) ||
+                       lo * hi <= 0))
+      return "radius bounds must both be finite and of one sign (a radius interval through 0 or infinity is not "
+             "one curvature interval; bound the curvature instead)";
+    if (out.radius) lo = 1 / lo, hi = 1 / hi, std::swap(lo, hi);  // R in [lo, hi], one sign: c in [1/hi, 1/lo]
+    out.variable.lower = lo, out.variable.upper = hi;
+  }
+  return "";
+}
+
+// S:T[@H][:W] of a hinge; "" on success.
+std::string parse_hinge(std::string_view text, bool edge, int n, LensOperand& op) {
+  const std::vector<std::string_view> parts = split(text, ':');
+  if (parts.size() != 2 && parts.size() != 3) return edge ? "expected S:T@H or S:T@H:W" : "expected S:T or S:T:W";
+  const auto s = parse_int(parts[0]);
+  if (!s) return "surface '" + std::string(parts[0]) + "' is not an integer";
+  if (*s < 1 || *s >= n)
+    return "surface " + std::to_string(*s) + ": a thickness hinge needs a gap after it (surfaces 1 to " +
+           std::to_string(n - 1) + ")";
+  op.surface = *s;
+  std::string_view t = parts[1];
+  if (edge) {
+    const auto at = t.find('@');
+    if (at == std::string_view::npos) return "expected S:T@H (the edge height H, mm)";
+    const auto h = parse_double(t.substr(at + 1));
+    if (!h || !std::isfinite(*h) || *h <= 0) return "height '" + std::string(t.substr(at + 1)) + "' is not a positive number";
+    op.height = *h;
+    t = t.substr(0, at);
+  }
+  const auto target = parse_double(t);
+  if (!target || !std::isfinite(*target)) return "thickness '" + std::string(t) + "' is not a finite number";
+  op.target = *target;
+  op.weight = 1e3;
+  if (parts.size() == 3) {
+    const auto w = parse_double(parts[2]);
+    if (!w || !std::isfinite(*w) || *w <= 0) return "weight '" + std::string(parts[2]) + "' is not a positive number";
+    op.weight = *w;
+  }
+  return "";
+}
+
+std::string quantity_name(LensQuantity q) {
+  std::ostringstream os;
+  os << q;
+  return os.str();
+}
+
+std::string termination_name(LensDesignTermination t) {
+  switch (t) {
+    case LensDesignTermination::convergence: return "convergence";
+    case LensDesignTermination::no_convergence: return "no_convergence";
+    case LensDesignTermination::failure: return "failure";
+  }
+  return "?";
+}
+
+// The quantity an operand measures in `lens` (for the report): the EFL, S_I of the marginal ray
+// of height epd / 2, or the gap (paraxial_residual.hpp's own functions, in double).
+std::optional<double> operand_value(const SequentialLens& lens, const LensOperand& op, double wl, double epd) {
+  try {
+    const std::vector<ConicSurface<double>> s = conic_surfaces(lens, wl);
+    const double n_object = lens.object_medium.index(wl);
+    switch (op.quantity) {
+      case LensQuantity::efl: {
+        const double phi = paraxial_power(s, n_object);
+        return phi == 0 ? std::optional<double>() : 1 / phi;
+      }
+      case LensQuantity::seidel_spherical: return seidel_spherical(s, n_object, epd / 2);
+      case LensQuantity::centre_thickness_min:
+      case LensQuantity::centre_thickness_max:
+      case LensQuantity::edge_thickness_min:
+      case LensQuantity::edge_thickness_max: {
+        double gap = 0;
+        if (!gap_at_height(s, static_cast<std::size_t>(op.surface - 1), op.height, gap)) return std::nullopt;
+        return gap;
+      }
+    }
+  } catch (const InvalidInput&) {
+  }
+  return std::nullopt;
+}
+
+#endif
+
+}  // namespace
+
+int design_main(Args args) {
+  std::string path, out_prefix, spot_png, layout_png;
+  std::vector<std::string> vary_texts;
+  bool json = false;
+  std::optional<double> image_z, efl;
+  double efl_weight = 1, field_deg = 0, ray_weight = 1;
+  std::optional<double> seidel_weight;
+  int rings = 4, arms = 6, max_iterations = 50;
+  struct HingeText {
+    std::string option, text;
+  };
+  std::vector<HingeText> hinges;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    const auto value = [&](std::string& into) -> bool {
+      if (i + 1 >= args.size()) return false;
+      into = std::string(args[++i]);
+      return true;
+    };
+    std::string v;
+    const auto need = [&](std::string_view what) {
+      return usage_error(std::string(a) + " needs " + std::string(what));
+    };
+    if (a == "--help" || a == "-h") {
+      std::fwrite(usage.data(), 1, usage.size(), stdout);
+      return exit_ok;
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--vary") {
+      if (!value(v)) return need("S:PARAM[:LO:HI]");
+      vary_texts.push_back(v);
+    } else if (a == "--out" || a == "--spot" || a == "--layout") {
+      if (!value(v)) return need("a file name");
+      (a == "--out" ? out_prefix : a == "--spot" ? spot_png : layout_png) = v;
+    } else if (a == "--image-z" || a == "--field" || a == "--ray-weight") {
+      if (!value(v)) return need("a number");
+      const auto x = parse_double(v);
+      if (!x || !std::isfinite(*x) || (a == "--ray-weight" && *x < 0))
+        return usage_error(std::string(a) + " " + v + ": not a " + (a == "--ray-weight" ? "non-negative " : "") +
+                           "finite number");
+      (a == "--image-z" ? image_z.emplace() : a == "--field" ? field_deg : ray_weight) = *x;
+    } else if (a == "--rings" || a == "--arms" || a == "--max-iterations") {
+      if (!value(v)) return need("a positive integer");
+      const auto n = parse_int(v);
+      if (!n || *n < 1) return usage_error(std::string(a) + " " + v + ": not a positive integer");
+      (a == "--rings" ? rings : a == "--arms" ? arms : max_iterations) = *n;
+    } else if (a == "--efl") {
+      if (!value(v)) return need("F[:W]");
+      const auto parts = split(v, ':');
+      const auto f = parse_double(parts[0]);
+      const auto w = parts.size() == 2 ? parse_double(parts[1]) : std::optional<double>(1.0);
+      if (parts.size() > 2 || !f || !std::isfinite(*f) || *f == 0 || !w || !std::isfinite(*w) || *w <= 0)
+        return usage_error("--efl " + v + ": expected F[:W], F a non-zero EFL in mm, W a positive weight");
+      efl = *f, efl_weight = *w;
+    } else if (a == "--seidel-spherical" || a.substr(0, 19) == "--seidel-spherical=") {
+      seidel_weight = 1.0;
+      if (a.size() > 18) {
+        const auto w = parse_double(a.substr(19));
+        if (!w || !std::isfinite(*w) || *w <= 0)
+          return usage_error(std::string(a) + ": the weight is not a positive number");
+        seidel_weight = *w;
+      }
+    } else if (a == "--min-centre" || a == "--max-centre" || a == "--min-edge" || a == "--max-edge") {
+      if (!value(v)) return need(a.find("edge") != std::string_view::npos ? "S:T@H[:W]" : "S:T[:W]");
+      hinges.push_back({std::string(a), v});
+    } else if ((a.size() > 1 && a[0] == '-') || !path.empty()) {
+      return usage_error("unexpected argument '" + std::string(a) + "'");
+    } else {
+      path = std::string(a);
+    }
+  }
+  if (path.empty()) return usage_error("no lens file given");
+  if (vary_texts.empty()) return usage_error("no variable: give at least one --vary S:PARAM");
+#if !SNELL_CLI_HAVE_GEOMETRY || !SNELL_CLI_HAVE_DESIGN
+  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)ray_weight;
+  std::fprintf(stderr, "snell design: this snell was built without snell::geometry or snell::design\n");
+  return exit_usage;
+#else
+#if !SNELL_CLI_HAVE_VIZ
+  if (!spot_png.empty() || !layout_png.empty()) {
+    std::fprintf(stderr, "snell design: this snell was built without snell::viz, which draws --spot and --layout\n");
+    return exit_bad_input;
+  }
+#else
+  if (!layout_png.empty() && !layout_rendering_available()) {
+    std::fprintf(stderr, "snell design: --layout %s: rendering needs an X server and DISPLAY is not set "
+                 "(run under xvfb-run -a); --spot needs none\n", layout_png.c_str());
+    return exit_bad_input;
+  }
+#endif
+  SnellLens read;
+  try {
+    read = read_lens(path);
+  } catch (const InvalidInput& e) {
+    std::fprintf(stderr, "snell design: %s\n", e.what());
+    return exit_usage;
+  }
+  const LensFile& file = read.file;
+  const int n = static_cast<int>(file.lens.surfaces.size());
+  if (std::isfinite(file.lens.object_distance))
+    return usage_error(path + ": the object is at a finite distance; the merit traces collimated beams "
+                              "(an object at infinity) only");
+
+  std::vector<VarySpec> specs;
+  for (const std::string& t : vary_texts) {
+    VarySpec spec;
+    const std::string error = parse_vary(t, n, spec);
+    if (!error.empty()) return usage_error("--vary " + t + ": " + error);
+    for (const VarySpec& s : specs)
+      if (s.variable.surface == spec.variable.surface && s.variable.parameter == spec.variable.parameter &&
+          s.variable.order == spec.variable.order)
+        return usage_error("--vary " + t + ": the same variable as --vary " + s.text);
+    specs.push_back(spec);
+  }
+
+  LensDesignProblem problem;
+  problem.lens = file.lens;
+  for (const VarySpec& s : specs) problem.variables.push_back(s.variable);
+  const double wl = file.wavelength_um;
+  problem.merit.wavelength_um = wl;
+  problem.merit.epd = file.entrance_pupil_diameter;
+  problem.merit.field_deg = field_deg;
+  problem.merit.rings = rings;
+  problem.merit.arms = arms;
+  problem.merit.weight = ray_weight;
+  std::optional<double> efl_before;
+  try {
+    efl_before = paraxial(file.lens, wl).efl;
+  } catch (const InvalidInput&) {
+  }
+  if (image_z) {
+    problem.merit.z_image = *image_z;
+  } else {
+    try {
+      const ParaxialFigures p = paraxial(file.lens, wl);
+      if (!std::isfinite(p.z_image)) throw InvalidInput("the start lens is afocal");
+      problem.merit.z_image = p.z_image;
+    } catch (const InvalidInput& e) {
+      return usage_error(path + ": no paraxial focus for the default image plane (" + e.what() + "): give --image-z");
+    }
+  }
+  if (efl) problem.operands.push_back({LensQuantity::efl, *efl, efl_weight});
+  if (seidel_weight) problem.operands.push_back({LensQuantity::seidel_spherical, 0, *seidel_weight});
+  for (const HingeText& h : hinges) {
+    LensOperand op;
+    const bool edge = h.option.find("edge") != std::string::npos;
+    const bool min = h.option.find("min") != std::string::npos;
+    op.quantity = edge ? (min ? LensQuantity::edge_thickness_min : LensQuantity::edge_thickness_max)
+                       : (min ? LensQuantity::centre_thickness_min : LensQuantity::centre_thickness_max);
+    const std::string error = parse_hinge(h.text, edge, n, op);
+    if (!error.empty()) return usage_error(h.option + " " + h.text + ": " + error);
+    problem.operands.push_back(op);
+  }
+  LensDesignOptions options;
+  options.max_num_iterations = max_iterations;
+
+  // optimize_lens has no iteration callback (Ceres' IterationCallback is not reachable through
+  // it): the progress on standard error is this line before and the summary after.
+  std::fprintf(stderr, "snell design: %s: %zu variable(s), merit %s, image plane z = %.12g mm: optimising\n",
+               path.c_str(), specs.size(), ray_weight > 0 ? "RMS spot radius" : "operands only",
+               problem.merit.z_image);
+  LensDesign design;
+  try {
+    design = optimize_lens(problem, options);
+  } catch (const InvalidInput& e) {  // what the library refuses (a start outside its bounds, …)
+    return usage_error(e.what());
+  }
+  const LensDesignSummary& sum = design.summary;
+  std::fprintf(stderr, "snell design: %s\n", sum.BriefReport().c_str());
+
+  std::optional<double> efl_after;
+  try {
+    efl_after = paraxial(design.lens, wl).efl;
+  } catch (const InvalidInput&) {
+  }
+  int status = sum.IsSolutionUsable() ? exit_ok : exit_bad_input;
+
+  // The optimised prescription: the file's, with the new surfaces. The aperture is written as the
+  // EPD the merit used (an f-number would move with the new EFL).
+  SnellLens after = read;
+  after.file.lens = design.lens;
+  after.f_number.reset();
+  std::string lens_out, zmx_out;
+  std::vector<std::string> write_errors;
+  if (!out_prefix.empty()) {
+    if (sum.termination == LensDesignTermination::failure) {
+      write_errors.push_back("--out " + out_prefix + ": not written: the solver failed (" + sum.message + ")");
+    } else {
+      try {
+        write_snell_lens(after, out_prefix + ".lens");
+        lens_out = out_prefix + ".lens";
+      } catch (const InvalidInput& e) {
+        write_errors.push_back("--out " + out_prefix + ".lens: " + e.what());
+      }
+      try {
+        ZmxLens z;
+        z.file = after.file, z.wavelengths = after.wavelengths, z.primary_wavelength = after.primary_wavelength;
+        write_zmx(z, out_prefix + ".zmx");
+        zmx_out = out_prefix + ".zmx";
+      } catch (const InvalidInput& e) {
+        write_errors.push_back("--out " + out_prefix + ".zmx: " + e.what());
+      }
+    }
+  }
+
+#if SNELL_CLI_HAVE_VIZ
+  if (!spot_png.empty() || !layout_png.empty()) {
+    // The file's fields at the primary wavelength, on the design's fixed image plane.
+    const std::vector<PupilPoint> pupil = with_unit_weights(hexapolar(20));
+    for (int k = 0; k < 2; ++k) {
+      LensFile f = file;
+      if (k == 1) f.lens = design.lens;
+      const std::string which = k == 0 ? "before" : "after";
+      try {
+        BeamOptions o;
+        o.stop_surface = f.stop_surface;
+        std::vector<Beam> beams;
+        std::vector<SpotFigures> figures;
+        for (const Field& field : f.fields) {
+          beams.emplace_back(f.lens, wl, field, f.entrance_pupil_diameter, o);
+          figures.push_back(spot(f.lens, beams.back(), pupil, problem.merit.z_image));
+        }
+        const std::string error =
+            write_lens_pictures(f, beams, pupil, figures, spot_png.empty() ? "" : with_suffix(spot_png, which),
+                                layout_png.empty() ? "" : with_suffix(layout_png, which));
+        if (!error.empty()) write_errors.push_back(which + " pictures: " + error);
+      } catch (const InvalidInput& e) {
+        write_errors.push_back(which + " pictures: " + e.what());
+      }
+    }
+  }
+#endif
+  for (const std::string& e : write_errors) std::fprintf(stderr, "snell design: %s\n", e.c_str());
+  if (!write_errors.empty()) status = exit_bad_input;
+
+  const auto param_name = [](const VarySpec& s) {
+    switch (s.variable.parameter) {
+      case LensParameter::curvature: return std::string(s.radius ? "radius" : "curvature");
+      case LensParameter::conic: return std::string("conic");
+      case LensParameter::thickness: return std::string("thickness");
+      case LensParameter::aspheric: {
+        char b[8];  // not "a" + to_string(): GCC 12 warns -Wrestrict on it (a false positive)
+        std::snprintf(b, sizeof b, "a%d", s.variable.order);
+        return std::string(b);
+      }
+    }
+    return std::string("?");
+  };
+  if (json) {
+    const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    const auto opt = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(); };
+    nlohmann::json vars = nlohmann::json::array();
+    for (const VarySpec& s : specs) {
+      double lo = s.variable.lower, hi = s.variable.upper;
+      if (s.radius && std::isfinite(lo)) lo = 1 / lo, hi = 1 / hi, std::swap(lo, hi);
+      vars.push_back({{"vary", s.text}, {"surface", s.variable.surface}, {"parameter", param_name(s)},
+                      {"before", num(value_of(file.lens, s))}, {"after", num(value_of(design.lens, s))},
+                      {"lower", num(lo)}, {"upper", num(hi)}});
+    }
+    nlohmann::json ops = nlohmann::json::array();
+    for (const LensOperand& op : problem.operands) {
+      nlohmann::json o = {{"quantity", quantity_name(op.quantity)}, {"target", op.target}, {"weight", op.weight},
+                          {"before", opt(operand_value(file.lens, op, wl, problem.merit.epd))},
+                          {"after", opt(operand_value(design.lens, op, wl, problem.merit.epd))}};
+      if (op.surface) o["surface"] = op.surface;
+      if (op.height > 0) o["height_mm"] = op.height;
+      ops.push_back(std::move(o));
+    }
+    nlohmann::json surfaces = nlohmann::json::array();
+    for (const SequentialSurface& s : design.lens.surfaces)
+      surfaces.push_back({{"curvature_per_mm", s.curvature},
+                          {"radius_mm", s.curvature == 0 ? nlohmann::json() : nlohmann::json(1 / s.curvature)},
+                          {"conic", s.conic}, {"aspheric", s.aspheric}, {"thickness_mm", s.thickness},
+                          {"medium_after", s.medium_after.name()}, {"semi_diameter_mm", s.semi_diameter}});
+    nlohmann::json out = {
+        {"lens", path}, {"name", file.name}, {"variables", vars}, {"operands", ops},
+        {"merit", {{"kind", ray_weight > 0 ? "rms_spot_radius" : "operands_only"}, {"wavelength_um", wl},
+                   {"epd_mm", problem.merit.epd}, {"z_image_mm", problem.merit.z_image},
+                   {"field_deg", field_deg}, {"rings", rings}, {"arms", arms}, {"weight", ray_weight}}},
+        {"rays", sum.rays},
+        {"initial_cost", sum.initial_cost}, {"final_cost", sum.final_cost},
+        {"initial_rms_mm", sum.initial_rms}, {"final_rms_mm", sum.final_rms},
+        {"efl_before_mm", opt(efl_before)}, {"efl_after_mm", opt(efl_after)},
+        {"termination", termination_name(sum.termination)}, {"message", sum.message},
+        {"iterations", sum.iterations}, {"active_set_rounds", sum.active_set_rounds},
+        {"time_s", sum.total_time_in_seconds}, {"surfaces", surfaces},
+        {"written", {{"lens", lens_out.empty() ? nlohmann::json() : nlohmann::json(lens_out)},
+                     {"zmx", zmx_out.empty() ? nlohmann::json() : nlohmann::json(zmx_out)}}},
+        {"exit_status", status}};
+    std::cout << out.dump() << '\n';
+  } else {
+    std::printf("%s: %s, %zu variable(s)\n", path.c_str(), file.name.c_str(), specs.size());
+    std::printf("  merit: %s, field %g deg, %.4f nm, EPD %.6g mm, image plane z = %.12g mm%s, %d rays "
+                "(Gaussian quadrature %d rings x %d arms)\n",
+                ray_weight > 0 ? "RMS spot radius about the chief ray" : "operands only", field_deg, wl * 1000,
+                problem.merit.epd, problem.merit.z_image, image_z ? "" : " (paraxial focus of the start)", sum.rays,
+                rings, arms);
+    std::printf("\n  %-30s %24s   %24s\n", "variable", "before", "after");
+    for (const VarySpec& s : specs) {
+      std::string label = std::to_string(s.variable.surface) + ":" + param_name(s);
+      if (std::isfinite(s.variable.lower) || std::isfinite(s.variable.upper)) {
+        double lo = s.variable.lower, hi = s.variable.upper;
+        if (s.radius) lo = 1 / lo, hi = 1 / hi, std::swap(lo, hi);
+        char b[64];
+        std::snprintf(b, sizeof b, " [%g, %g]", lo, hi);
+        label += b;
+      }
+      std::printf("  %-30s %24s   %24s\n", label.c_str(), shortest(value_of(file.lens, s)).c_str(),
+                  shortest(value_of(design.lens, s)).c_str());
+    }
+    std::printf("\n  %-30s %24s   %24s\n", "", "before", "after");
+    std::printf("  %-30s %24.6e   %24.6e\n", "merit (1/2 |r|^2)", sum.initial_cost, sum.final_cost);
+    std::printf("  %-30s %24.6e   %24.6e\n", "RMS spot radius mm", sum.initial_rms, sum.final_rms);
+    std::printf("  %-30s %24.12g   %24.12g\n", "EFL mm", efl_before ? *efl_before : NAN, efl_after ? *efl_after : NAN);
+    for (const LensOperand& op : problem.operands) {
+      const auto b = operand_value(file.lens, op, wl, problem.merit.epd);
+      const auto af = operand_value(design.lens, op, wl, problem.merit.epd);
+      std::string label = quantity_name(op.quantity);
+      if (op.surface) label += " " + std::to_string(op.surface);
+      char t[64];
+      std::snprintf(t, sizeof t, " (target %g)", op.target);
+      label += t;
+      if (b) std::printf("  %-30s %24.12g   %24.12g\n", label.c_str(), *b, af ? *af : NAN);
+      else std::printf("  %-30s %24s   %24s\n", label.c_str(), "-", "-");
+    }
+    std::printf("\n  %s after %d iterations (%d active-set round(s)), %.3g ms: %s\n",
+                termination_name(sum.termination).c_str(), sum.iterations, sum.active_set_rounds,
+                sum.total_time_in_seconds * 1e3, sum.message.c_str());
+    if (!lens_out.empty()) std::printf("  wrote %s\n", lens_out.c_str());
+    if (!zmx_out.empty()) std::printf("  wrote %s\n", zmx_out.c_str());
+  }
+  return status;
+#endif
+}
+
+}  // namespace snell::cli
