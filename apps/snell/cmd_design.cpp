@@ -22,7 +22,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -36,7 +39,8 @@ namespace snell::cli {
 namespace {
 
 constexpr std::string_view usage =
-    "usage: snell design LENS --vary S:PARAM[:LO:HI] [--vary ...] [options]\n\n"
+    "usage: snell design LENS --vary S:PARAM[:LO:HI] [--vary ...] [options]\n"
+    "       snell design --design FILE.json [LENS] [options]\n\n"
     "Optimises a lens (.lens, .zmx or neutral JSON, as snell lens reads) with snell::design's\n"
     "optimize_lens (Ceres Levenberg-Marquardt, exact derivatives through the real-ray trace) and\n"
     "prints the variables and figures before and after. Default merit: the RMS spot radius of the\n"
@@ -60,6 +64,8 @@ constexpr std::string_view usage =
     "  --min-edge S:T@H[:W], --max-edge S:T@H[:W]\n"
     "                      the same for the edge thickness at height H mm\n"
     "  --max-iterations N  Ceres' limit (default 50)\n"
+    "  --design FILE   a JSON design file: {\"lens\": ..., \"vary\": [...], ...}, keys the options'\n"
+    "                  names with _ for -, paths relative to FILE; the command line adds to it\n"
     "output:\n"
     "  --out PREFIX    write the optimised lens to PREFIX.lens (exact) and PREFIX.zmx\n"
     "  --spot PNG      spot diagrams before and after (PNG with -before / -after before .png)\n"
@@ -112,6 +118,76 @@ std::string with_suffix(const std::string& png, const std::string& suffix) {
   const auto dot = png.find_last_of("./");
   if (dot != std::string::npos && png[dot] == '.') return png.substr(0, dot) + "-" + suffix + png.substr(dot);
   return png + "-" + suffix + ".png";
+}
+
+// A design file (docs/CLI.md, "Design files"): a JSON object whose keys are the long options with
+// '_' for '-' and whose values are what the option takes (a string or a number; an array for
+// the options that may repeat; true for a flag), plus "lens". It is expanded into the argument
+// list it stands for, paths made relative to the file's directory; "" on success, else what is
+// wrong (naming the file and the key).
+std::string expand_design_file(const std::string& file, std::vector<std::string>& out) {
+  nlohmann::json j;
+  {
+    std::ifstream in(file);
+    if (!in) return file + ": cannot read: file does not exist or is not readable";
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      return file + ": not JSON: " + e.what();
+    }
+  }
+  if (!j.is_object()) return file + ": a design file is one JSON object";
+  const auto slash = file.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "" : file.substr(0, slash + 1);
+  const auto relative = [&](const std::string& p) { return p.empty() || p[0] == '/' ? p : dir + p; };
+  const auto text = [](const nlohmann::json& v, std::string& into) {
+    if (v.is_string()) into = v.get<std::string>();
+    else if (v.is_number_integer()) into = std::to_string(v.get<long long>());
+    else if (v.is_number()) into = shortest(v.get<double>());
+    else return false;
+    return true;
+  };
+  static const char* const single[] = {"image_z", "field", "rings", "arms", "ray_weight", "efl", "max_iterations"};
+  static const char* const repeated[] = {"vary", "min_centre", "max_centre", "min_edge", "max_edge"};
+  static const char* const paths[] = {"out", "spot", "layout"};
+  for (const auto& [key, v] : j.items()) {
+    std::string option = "--" + key;
+    for (char& c : option) c = c == '_' ? '-' : c;
+    const auto bad = [&](const std::string& what) { return file + ": \"" + key + "\": " + what; };
+    std::string t;
+    if (key == "lens") {
+      if (!v.is_string()) return bad("expected the lens file's path (a string)");
+      out.insert(out.begin(), relative(v.get<std::string>()));
+    } else if (std::find(std::begin(paths), std::end(paths), key) != std::end(paths)) {
+      if (!v.is_string()) return bad("expected a path (a string)");
+      out.push_back(option), out.push_back(relative(v.get<std::string>()));
+    } else if (std::find(std::begin(single), std::end(single), key) != std::end(single)) {
+      if (!text(v, t)) return bad("expected a number or a string");
+      out.push_back(option), out.push_back(t);
+    } else if (std::find(std::begin(repeated), std::end(repeated), key) != std::end(repeated)) {
+      const nlohmann::json list = v.is_array() ? v : nlohmann::json::array({v});
+      for (const nlohmann::json& x : list) {
+        if (!text(x, t)) return bad("expected a string (or an array of strings) in the syntax of " + option);
+        out.push_back(option), out.push_back(t);
+      }
+    } else if (key == "seidel_spherical") {
+      if (v.is_boolean()) {
+        if (v.get<bool>()) out.push_back(option);
+      } else if (v.is_number()) {
+        out.push_back(option + "=" + shortest(v.get<double>()));
+      } else {
+        return bad("expected true, false or a weight");
+      }
+    } else if (key == "json") {
+      if (!v.is_boolean()) return bad("expected true or false");
+      if (v.get<bool>()) out.push_back(option);
+    } else {
+      return bad("unknown key (lens, vary, image_z, field, rings, arms, ray_weight, efl, seidel_spherical, "
+                 "min_centre, max_centre, min_edge, max_edge, max_iterations, out, spot, layout, json)");
+    }
+  }
+  if (!j.contains("lens")) return file + ": no \"lens\"";
+  return "";
 }
 
 #if SNELL_CLI_HAVE_GEOMETRY && SNELL_CLI_HAVE_DESIGN
@@ -266,7 +342,30 @@ std::optional<double> operand_value(const SequentialLens& lens, const LensOperan
 
 }  // namespace
 
-int design_main(Args args) {
+int design_main(Args command_line) {
+  // --design FILE stands for the arguments it holds; the command line's come after them (a
+  // single-valued option given in both: the command line's wins; --vary and hinges add up).
+  std::vector<std::string> expanded;
+  for (std::size_t i = 0; i < command_line.size(); ++i) {
+    if (command_line[i] != "--design") continue;
+    if (i + 1 >= command_line.size()) return usage_error("--design needs a file name");
+    if (!expanded.empty()) return usage_error("--design given twice");
+    const std::string error = expand_design_file(std::string(command_line[i + 1]), expanded);
+    if (!error.empty()) return usage_error("--design " + error);
+    if (expanded.empty()) expanded.push_back("");  // (cannot happen: "lens" is required)
+  }
+  std::vector<std::string_view> views;
+  for (const std::string& e : expanded) views.push_back(e);
+  for (std::size_t i = 0; i < command_line.size(); ++i) {
+    if (command_line[i] == "--design") {
+      ++i;
+      continue;
+    }
+    views.push_back(command_line[i]);
+  }
+  const Args args(views);
+  const bool design_lens = !expanded.empty();  // args[0] is the design file's lens
+  bool path_replaceable = false;
   std::string path, out_prefix, spot_png, layout_png;
   std::vector<std::string> vary_texts;
   bool json = false;
@@ -331,10 +430,11 @@ int design_main(Args args) {
     } else if (a == "--min-centre" || a == "--max-centre" || a == "--min-edge" || a == "--max-edge") {
       if (!value(v)) return need(a.find("edge") != std::string_view::npos ? "S:T@H[:W]" : "S:T[:W]");
       hinges.push_back({std::string(a), v});
-    } else if ((a.size() > 1 && a[0] == '-') || !path.empty()) {
+    } else if ((a.size() > 1 && a[0] == '-') || (!path.empty() && !path_replaceable)) {
       return usage_error("unexpected argument '" + std::string(a) + "'");
     } else {
-      path = std::string(a);
+      path = std::string(a);  // a LENS on the command line replaces the design file's (args[0])
+      path_replaceable = design_lens && i == 0;
     }
   }
   if (path.empty()) return usage_error("no lens file given");

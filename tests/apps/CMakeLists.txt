@@ -295,7 +295,7 @@ endif()
 # spot at the rounding floor on the paraxial image plane; --spot (and --layout with a display)
 # writes before and after pictures; one iteration is not convergence (status 1); the Cooke
 # triplet's N-LAK9, not in the catalogue, cannot be named in a .zmx (status 1, the .lens is still
-# written); bad --vary specs and hinge specs exit 2 naming the argument.
+# written); bad --vary specs and hinge specs exit 2 naming the argument; a design file.
 if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   set(oracle_b ${data}/plano_convex_oracle_b.lens)
   add_test(NAME snell_design_oracle_b_json
@@ -366,6 +366,18 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   add_test(NAME snell_design_no_vary
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
             -DOUTPUT=${out}/design_no_vary.txt -DEXPECT_RC=2 "-DSTDERR_REGEX=no variable" -P ${run_snell})
+  # A design file (data/oracle_b.design.json: the lens relative to it, a bounded conic, an EFL
+  # target, an edge hinge) gives the same answer; --json on the command line adds to it; a key
+  # that is not an option is refused, naming it.
+  add_test(NAME snell_design_file
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
+            "-DOPTION=--design;${data}/oracle_b.design.json;--json" -DOUTPUT=${out}/design_file.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"operands\":\\[\\{\"after\":100\\.0,.*\"quantity\":\"efl\".*\"quantity\":\"edge_thickness_min\",\"surface\":1,.*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,\"lower\":-3\\.0,"
+            -P ${run_snell})
+  add_test(NAME snell_design_file_bad_key
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
+            "-DOPTION=--design;${data}/bad_key.design.json" -DOUTPUT=${out}/design_file_bad_key.txt -DEXPECT_RC=2
+            "-DSTDERR_REGEX=bad_key.design.json: \"varry\": unknown key" -P ${run_snell})
   add_test(NAME snell_design_missing_file
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/no_such_lens.lens
             "-DOPTION=--vary;1:conic" -DOUTPUT=${out}/design_missing.txt -DEXPECT_RC=2
