@@ -521,6 +521,10 @@ int design_main(Args command_line) {
   }
   LensDesignOptions options;
   options.max_num_iterations = max_iterations;
+  if (field_deg != 0 && file.stop_surface != 1)
+    std::fprintf(stderr, "snell design: note: the merit's pupil is on surface 1's plane (no ray aiming), not on the "
+                 "file's stop (surface %d): at --field %g the merit's beam is not the file's\n", file.stop_surface,
+                 field_deg);
 
   // optimize_lens has no iteration callback (Ceres' IterationCallback is not reachable through
   // it): the progress on standard error is this line before and the summary after.
@@ -571,33 +575,50 @@ int design_main(Args command_line) {
     }
   }
 
+  // The file's fields at the primary wavelength, before and after, on the design's fixed image
+  // plane: the spot figures of snell lens (hexapolar, 20 rings) for the report and the pictures.
+  struct Spots {
+    std::vector<Beam> beams;
+    std::vector<SpotFigures> figures;
+    std::string error;  // why there are none
+  };
+  const std::vector<PupilPoint> pupil = with_unit_weights(hexapolar(20));
+  Spots spots[2];
+  for (int k = 0; k < 2; ++k) {
+    const SequentialLens& lens = k == 0 ? file.lens : design.lens;
+    try {
+      BeamOptions o;
+      o.stop_surface = file.stop_surface;
+      for (const Field& field : file.fields) {
+        spots[k].beams.emplace_back(lens, wl, field, file.entrance_pupil_diameter, o);
+        spots[k].figures.push_back(spot(lens, spots[k].beams.back(), pupil, problem.merit.z_image));
+      }
+    } catch (const InvalidInput& e) {  // a lost chief ray, a beam that misses
+      spots[k] = Spots{{}, {}, e.what()};
+    }
+  }
 #if SNELL_CLI_HAVE_VIZ
   if (!spot_png.empty() || !layout_png.empty()) {
-    // The file's fields at the primary wavelength, on the design's fixed image plane.
-    const std::vector<PupilPoint> pupil = with_unit_weights(hexapolar(20));
     for (int k = 0; k < 2; ++k) {
       LensFile f = file;
       if (k == 1) f.lens = design.lens;
       const std::string which = k == 0 ? "before" : "after";
-      try {
-        BeamOptions o;
-        o.stop_surface = f.stop_surface;
-        std::vector<Beam> beams;
-        std::vector<SpotFigures> figures;
-        for (const Field& field : f.fields) {
-          beams.emplace_back(f.lens, wl, field, f.entrance_pupil_diameter, o);
-          figures.push_back(spot(f.lens, beams.back(), pupil, problem.merit.z_image));
-        }
-        const std::string error =
-            write_lens_pictures(f, beams, pupil, figures, spot_png.empty() ? "" : with_suffix(spot_png, which),
-                                layout_png.empty() ? "" : with_suffix(layout_png, which));
-        if (!error.empty()) write_errors.push_back(which + " pictures: " + error);
-      } catch (const InvalidInput& e) {
-        write_errors.push_back(which + " pictures: " + e.what());
+      if (!spots[k].error.empty()) {
+        write_errors.push_back(which + " pictures: " + spots[k].error);
+        continue;
       }
+      const std::string error = write_lens_pictures(f, spots[k].beams, pupil, spots[k].figures,
+                                                    spot_png.empty() ? "" : with_suffix(spot_png, which),
+                                                    layout_png.empty() ? "" : with_suffix(layout_png, which));
+      if (!error.empty()) write_errors.push_back(which + " pictures: " + error);
     }
   }
 #endif
+  const auto field_text = [](const Field& f) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, f.kind == Field::Kind::angle ? "%g deg" : "%g mm", f.value);
+    return std::string(buf);
+  };
   for (const std::string& e : write_errors) std::fprintf(stderr, "snell design: %s\n", e.c_str());
   if (!write_errors.empty()) status = exit_bad_input;
 
@@ -634,6 +655,23 @@ int design_main(Args command_line) {
       if (op.height > 0) o["height_mm"] = op.height;
       ops.push_back(std::move(o));
     }
+    nlohmann::json fields = nlohmann::json::array();
+    for (std::size_t i = 0; i < file.fields.size(); ++i) {
+      const Field& f = file.fields[i];
+      nlohmann::json o = {{f.kind == Field::Kind::angle ? "angle_deg" : "object_height_mm", f.value}};
+      for (int k = 0; k < 2; ++k) {
+        const std::string which = k == 0 ? "before" : "after";
+        if (spots[k].error.empty()) {
+          o["rms_radius_chief_mm_" + which] = spots[k].figures[i].rms_chief;
+          o["rms_radius_centroid_mm_" + which] = spots[k].figures[i].rms_centroid;
+          o["rays_" + which] = spots[k].figures[i].rays;
+        } else {
+          o["rms_radius_chief_mm_" + which] = nullptr;
+          o["error_" + which] = spots[k].error;
+        }
+      }
+      fields.push_back(std::move(o));
+    }
     nlohmann::json surfaces = nlohmann::json::array();
     for (const SequentialSurface& s : design.lens.surfaces)
       surfaces.push_back({{"curvature_per_mm", s.curvature},
@@ -651,7 +689,7 @@ int design_main(Args command_line) {
         {"efl_before_mm", opt(efl_before)}, {"efl_after_mm", opt(efl_after)},
         {"termination", termination_name(sum.termination)}, {"message", sum.message},
         {"iterations", sum.iterations}, {"active_set_rounds", sum.active_set_rounds},
-        {"time_s", sum.total_time_in_seconds}, {"surfaces", surfaces},
+        {"time_s", sum.total_time_in_seconds}, {"surfaces", surfaces}, {"fields", fields},
         {"written", {{"lens", lens_out.empty() ? nlohmann::json() : nlohmann::json(lens_out)},
                      {"zmx", zmx_out.empty() ? nlohmann::json() : nlohmann::json(zmx_out)}}},
         {"exit_status", status}};
@@ -691,6 +729,22 @@ int design_main(Args command_line) {
       if (b) std::printf("  %-30s %24.12g   %24.12g\n", label.c_str(), *b, af ? *af : NAN);
       else std::printf("  %-30s %24s   %24s\n", label.c_str(), "-", "-");
     }
+    std::printf("\n  spots of the file's fields on the image plane, hexapolar 20 rings (%zu rays), primary wavelength, "
+                "RMS radius mm:\n  %-12s %14s %14s   %14s %14s\n", pupil.size(), "field", "chief before", "chief after",
+                "centroid before", "centroid after");
+    for (std::size_t i = 0; i < file.fields.size(); ++i) {
+      std::printf("  %-12s", field_text(file.fields[i]).c_str());
+      for (int k = 0; k < 2; ++k)
+        if (spots[k].error.empty()) std::printf(" %14.6e", spots[k].figures[i].rms_chief);
+        else std::printf(" %14s", "-");
+      std::printf("  ");
+      for (int k = 0; k < 2; ++k)
+        if (spots[k].error.empty()) std::printf(" %14.6e", spots[k].figures[i].rms_centroid);
+        else std::printf(" %14s", "-");
+      std::printf("\n");
+    }
+    for (int k = 0; k < 2; ++k)
+      if (!spots[k].error.empty()) std::printf("  (%s: %s)\n", k == 0 ? "before" : "after", spots[k].error.c_str());
     std::printf("\n  %s after %d iterations (%d active-set round(s)), %.3g ms: %s\n",
                 termination_name(sum.termination).c_str(), sum.iterations, sum.active_set_rounds,
                 sum.total_time_in_seconds * 1e3, sum.message.c_str());

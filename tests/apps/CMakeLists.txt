@@ -301,12 +301,12 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   add_test(NAME snell_design_oracle_b_json
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
             "-DOPTION=--vary;2:conic;--json" -DOUTPUT=${out}/design_oracle_b.json -DEXPECT_RC=0
-            "-DSTDOUT_REGEX=\"final_rms_mm\":[0-9.]+e-1[0-9],.*\"merit\":\\{\"arms\":6,.*\"z_image_mm\":10[34]\\.[0-9]*\\}.*\"surfaces\":\\[\\{\"aspheric\":\\[\\],\"conic\":0\\.0,.*\\{\"aspheric\":\\[\\],\"conic\":-2\\.2(50000000000|49999999999)[0-9]*,.*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,"
+            "-DSTDOUT_REGEX=\"fields\":\\[\\{\"angle_deg\":0\\.0,\"rays_after\":1261,.*\"rms_radius_chief_mm_after\":[0-9.]+e-1[0-9],.*\"final_rms_mm\":[0-9.]+e-1[0-9],.*\"merit\":\\{\"arms\":6,.*\"z_image_mm\":10[34]\\.[0-9]*\\}.*\"surfaces\":\\[\\{\"aspheric\":\\[\\],\"conic\":0\\.0,.*\\{\"aspheric\":\\[\\],\"conic\":-2\\.2(50000000000|49999999999)[0-9]*,.*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,"
             "-DSTDERR_REGEX=lens design: CONVERGENCE" -P ${run_snell})
   add_test(NAME snell_design_oracle_b_table
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
             "-DOPTION=--vary;2:conic:-3:0;--efl;100" -DOUTPUT=${out}/design_oracle_b.txt -DEXPECT_RC=0
-            "-DSTDOUT_REGEX=2:conic \\[-3, 0\\] +0 +-2\\.2(50000000000|49999999999)[0-9]*\n.*RMS spot radius mm +[0-9.]+e-0[0-9] +[0-9.]+e-1[0-9]\n +EFL mm +100 +100\n.*convergence after"
+            "-DSTDOUT_REGEX=2:conic \\[-3, 0\\] +0 +-2\\.2(50000000000|49999999999)[0-9]*\n.*RMS spot radius mm +[0-9.]+e-0[0-9] +[0-9.]+e-1[0-9]\n +EFL mm +100 +100\n.*\n  0 deg +[0-9.]+e-01 +[0-9.]+e-1[0-9] .*convergence after"
             -P ${run_snell})
   set(design_out ${out}/design_oracle_b_out)
   set(design_pictures ${out}/design_spot-before.png ${out}/design_spot-after.png)
