@@ -549,9 +549,16 @@ int design_main(Args command_line) {
 
   // The optimised prescription: the file's, with the new surfaces. The aperture is written as the
   // EPD the merit used (an f-number would move with the new EFL).
+  // The last surface's thickness (the distance to the image surface, where a .zmx puts the image)
+  // is the distance to the design's image plane, which thickness variables may have moved.
   SnellLens after = read;
   after.file.lens = design.lens;
   after.f_number.reset();
+  if (sum.termination != LensDesignTermination::failure) {
+    double z_last = 0;
+    for (std::size_t i = 0; i + 1 < design.lens.surfaces.size(); ++i) z_last += design.lens.surfaces[i].thickness;
+    after.file.lens.surfaces.back().thickness = problem.merit.z_image - z_last;
+  }
   std::string lens_out, zmx_out;
   std::vector<std::string> write_errors;
   if (!out_prefix.empty()) {
@@ -673,7 +680,7 @@ int design_main(Args command_line) {
       fields.push_back(std::move(o));
     }
     nlohmann::json surfaces = nlohmann::json::array();
-    for (const SequentialSurface& s : design.lens.surfaces)
+    for (const SequentialSurface& s : after.file.lens.surfaces)  // as written by --out
       surfaces.push_back({{"curvature_per_mm", s.curvature},
                           {"radius_mm", s.curvature == 0 ? nlohmann::json() : nlohmann::json(1 / s.curvature)},
                           {"conic", s.conic}, {"aspheric", s.aspheric}, {"thickness_mm", s.thickness},
