@@ -114,7 +114,7 @@ std::string shortest(double x) {
 }
 
 // "spot.png" -> "spot-before.png"; no extension: "spot" -> "spot-before.png".
-std::string with_suffix(const std::string& png, const std::string& suffix) {
+[[maybe_unused]] std::string with_suffix(const std::string& png, const std::string& suffix) {  // (viz only)
   const auto dot = png.find_last_of("./");
   if (dot != std::string::npos && png[dot] == '.') return png.substr(0, dot) + "-" + suffix + png.substr(dot);
   return png + "-" + suffix + ".png";
@@ -440,7 +440,7 @@ int design_main(Args command_line) {
   if (path.empty()) return usage_error("no lens file given");
   if (vary_texts.empty()) return usage_error("no variable: give at least one --vary S:PARAM");
 #if !SNELL_CLI_HAVE_GEOMETRY || !SNELL_CLI_HAVE_DESIGN
-  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)ray_weight;
+  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)ray_weight, (void)efl_weight;
   std::fprintf(stderr, "snell design: this snell was built without snell::geometry or snell::design\n");
   return exit_usage;
 #else
