@@ -324,6 +324,20 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
               -P ${run_snell})
     set_tests_properties(snell_design_out_reads_back_${ext} PROPERTIES FIXTURES_REQUIRED snell_design_written)
   endforeach()
+  # The same lens made perfect by even-aspheric terms on the sphere instead: A4 comes out near the
+  # r^4 term of the hyperboloid's sag, (K c^3)/8 = 2.25e-6 for K = -2.25, c = -1/50; the .zmx
+  # holds it as EVENASPH PARM 2 and reads back.
+  add_test(NAME snell_design_asphere_out
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:a4;--vary;2:a6;--vary;2:a8;--out;${out}/design_asphere"
+            -DOUTPUT=${out}/design_asphere.txt -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=2:a4 +0 +2\\.2(49|50)[0-9]*e-06\n.*RMS spot radius mm +[0-9.]+e-01 +[0-9.]+e-0[89]"
+            "-DEXPECT_FILES=${out}/design_asphere.lens;${out}/design_asphere.zmx" -P ${run_snell})
+  set_tests_properties(snell_design_asphere_out PROPERTIES FIXTURES_SETUP snell_design_asphere_written)
+  add_test(NAME snell_design_asphere_reads_back
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${out}/design_asphere.zmx
+            -DOUTPUT=${out}/design_asphere_zmx.txt -DEXPECT_RC=0 "-DSTDOUT_REGEX=EFL 100 mm" -P ${run_snell})
+  set_tests_properties(snell_design_asphere_reads_back PROPERTIES FIXTURES_REQUIRED snell_design_asphere_written)
   if(TARGET snell::viz)
     add_test(NAME snell_design_layout
       COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
