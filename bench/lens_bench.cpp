@@ -45,6 +45,7 @@
 #include <string>
 #include <string_view>
 #include <ctime>
+#include <tuple>
 #include <variant>
 #include <vector>
 
@@ -322,8 +323,9 @@ MeshRow trace_spot(const snell::Scene& scene, const std::vector<snell::SourceRay
   return row;
 }
 
-/// One lens's meshes for the charts: (triangles, relative RMS error, trace ms) per tolerance, the
-/// analytic solids' trace time, and the coarsest meshes meeting 1e-3 and 1e-6 (0 triangles: none).
+/// One lens's meshes of one kind (flat facets, or shading normals) for the charts: (triangles,
+/// relative RMS error, trace ms) per tolerance, the analytic solids' trace time, and the coarsest
+/// meshes meeting 1e-3 and 1e-6 (0 triangles: none).
 struct MeshSeries {
   std::string lens;
   struct Point {
@@ -335,7 +337,7 @@ struct MeshSeries {
   double err_1e3 = 0, err_1e6 = 0;
 };
 
-MeshSeries meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) {
+std::vector<MeshSeries> meshes(const snell::LensFile& file, int rings, bool quick, std::FILE* csv) {
   const double wl = file.wavelength_um;
   const double z_image = snell::paraxial(file.lens, wl).z_image;
   const auto pupil = snell::with_unit_weights(snell::hexapolar(rings));
@@ -372,63 +374,67 @@ MeshSeries meshes(const snell::LensFile& file, int rings, bool quick, std::FILE*
               a.trace_s * 1e3, a.arrived, a.rms, a_rel);
   if (csv) std::fprintf(csv, "%s,analytic,0,0,%.6e,%.6e,%d,%.17g,%.6e,0\n", file.name.c_str(),
                         a.build_s, a.trace_s, a.arrived, a.rms, a_rel);
-  MeshSeries series;
-  series.lens = file.name;
-  series.analytic_trace_ms = a.trace_s * 1e3;
+  MeshSeries base_series;
+  base_series.analytic_trace_ms = a.trace_s * 1e3;
 
   std::vector<double> tolerances{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
   if (quick) tolerances = {1e-2, 1e-3};
-  double coarsest_1e3 = 0, coarsest_1e6 = 0;
-  std::size_t tri_1e3 = 0, tri_1e6 = 0;
-  for (double tolerance : tolerances) {
-    snell::Scene meshed = base;
-    std::size_t triangles = 0;
-    const auto start = Clock::now();
-    try {
-      for (std::size_t i = 0; i < parts.size(); ++i) {
-        snell::TessellationOptions options;
-        options.tolerance = tolerance;
-        options.max_faces = 50'000'000;
-        snell::TriangleMesh mesh = snell::tessellate(std::get<snell::AnalyticSolid>(parts[i].shape), options);
-        triangles += mesh.faces.size();
-        meshed.objects.push_back({parts[i].name, parts[i].medium, 0, std::move(mesh)});
+  std::vector<MeshSeries> out;
+  // Flat facets, then the same meshes with shading normals (TessellationOptions::shading_normals:
+  // the true surface's normal at every face corner, interpolated by the Tracer).
+  for (const bool shaded : {false, true}) {
+    const char* kind = shaded ? "mesh + shading normals" : "mesh";
+    MeshSeries series = base_series;
+    series.lens = file.name + (shaded ? " (shading normals)" : " (flat facets)");
+    for (double tolerance : tolerances) {
+      snell::Scene meshed = base;
+      std::size_t triangles = 0;
+      const auto start = Clock::now();
+      try {
+        for (std::size_t i = 0; i < parts.size(); ++i) {
+          snell::TessellationOptions options;
+          options.tolerance = tolerance;
+          options.max_faces = 50'000'000;
+          options.shading_normals = shaded;
+          snell::TriangleMesh mesh = snell::tessellate(std::get<snell::AnalyticSolid>(parts[i].shape), options);
+          triangles += mesh.faces.size();
+          meshed.objects.push_back({parts[i].name, parts[i].medium, 0, std::move(mesh)});
+        }
+      } catch (const snell::InvalidInput& e) {
+        std::printf("| %s, tolerance %.0e mm | not built: %s | | | | | | |\n", kind, tolerance, e.what());
+        continue;
       }
-    } catch (const snell::InvalidInput& e) {
-      std::printf("| mesh, tolerance %.0e mm | not built: %s | | | | | | |\n", tolerance, e.what());
-      continue;
+      const double tessellate_s = seconds_since(start);
+      MeshRow m = trace_spot(meshed, rays, z_image, tolerance >= 1e-4 ? 3 : 1);
+      m.build_s += tessellate_s;
+      m.triangles = triangles;
+      m.rel_error = std::abs(m.rms - seq.rms_centroid) / seq.rms_centroid;
+      m.displacement = rms_displacement(a, m);
+      std::printf("| %s, tolerance %.0e mm | %zu | %.2f | %.2f | %d | %.6e | %.2e | %.2e |\n", kind, tolerance,
+                  triangles, m.build_s, m.trace_s * 1e3, m.arrived, m.rms, m.rel_error, m.displacement);
+      if (csv) std::fprintf(csv, "%s,%s,%.0e,%zu,%.6e,%.6e,%d,%.17g,%.6e,%.6e\n", file.name.c_str(),
+                            shaded ? "mesh_shaded" : "mesh", tolerance, triangles, m.build_s, m.trace_s,
+                            m.arrived, m.rms, m.rel_error, m.displacement);
+      const bool all = m.arrived == seq.rays;
+      if (all && m.rel_error <= 1e-3 && series.tri_1e3 == 0) series.tri_1e3 = triangles, series.err_1e3 = m.rel_error;
+      if (all && m.rel_error <= 1e-6 && series.tri_1e6 == 0) series.tri_1e6 = triangles, series.err_1e6 = m.rel_error;
+      if (m.rel_error > 0)  // a log chart: an exact match (never seen) would have no place on it
+        series.points.push_back({static_cast<double>(triangles), m.rel_error, m.trace_s * 1e3});
     }
-    const double tessellate_s = seconds_since(start);
-    MeshRow m = trace_spot(meshed, rays, z_image, tolerance >= 1e-4 ? 3 : 1);
-    m.build_s += tessellate_s;
-    m.triangles = triangles;
-    m.rel_error = std::abs(m.rms - seq.rms_centroid) / seq.rms_centroid;
-    m.displacement = rms_displacement(a, m);
-    std::printf("| mesh, tolerance %.0e mm | %zu | %.2f | %.2f | %d | %.6e | %.2e | %.2e |\n", tolerance,
-                triangles, m.build_s, m.trace_s * 1e3, m.arrived, m.rms, m.rel_error, m.displacement);
-    if (csv) std::fprintf(csv, "%s,mesh,%.0e,%zu,%.6e,%.6e,%d,%.17g,%.6e,%.6e\n", file.name.c_str(),
-                          tolerance, triangles, m.build_s, m.trace_s, m.arrived, m.rms, m.rel_error,
-                          m.displacement);
-    const bool all = m.arrived == seq.rays;
-    if (all && m.rel_error <= 1e-3 && coarsest_1e3 == 0) {
-      coarsest_1e3 = tolerance, tri_1e3 = triangles;
-      series.tri_1e3 = triangles, series.err_1e3 = m.rel_error;
-    }
-    if (all && m.rel_error <= 1e-6 && coarsest_1e6 == 0) {
-      coarsest_1e6 = tolerance, tri_1e6 = triangles;
-      series.tri_1e6 = triangles, series.err_1e6 = m.rel_error;
-    }
-    if (m.rel_error > 0)  // a log chart: an exact match (never seen) would have no place on it
-      series.points.push_back({static_cast<double>(triangles), m.rel_error, m.trace_s * 1e3});
+    out.push_back(std::move(series));
   }
   std::printf("\n");
-  auto report = [](const char* what, double tol, std::size_t tri) {
-    if (tol > 0) std::printf("Coarsest mesh within %s relative RMS error: tolerance %.0e mm (%zu triangles)\n", what, tol, tri);
-    else std::printf("Coarsest mesh within %s relative RMS error: none of those tried\n", what);
-  };
-  report("1e-3", coarsest_1e3, tri_1e3);
-  report("1e-6", coarsest_1e6, tri_1e6);
+  for (const MeshSeries& series : out)
+    for (const auto& [what, tri, err] : {std::tuple{"1e-3", series.tri_1e3, series.err_1e3},
+                                         std::tuple{"1e-6", series.tri_1e6, series.err_1e6}}) {
+      if (tri > 0)
+        std::printf("Coarsest %s within %s relative RMS error: %zu triangles (error %.2e)\n",
+                    series.lens.c_str(), what, tri, err);
+      else
+        std::printf("Coarsest %s within %s relative RMS error: none of those tried\n", series.lens.c_str(), what);
+    }
   std::printf("\n");
-  return series;
+  return out;
 }
 
 #if SNELL_BENCH_HAVE_VIZ
@@ -456,8 +462,9 @@ void write_mesh_charts(const std::vector<MeshSeries>& lenses, const std::string&
       a.markers.push_back({lens.lens + ": coarsest within 1e-3", static_cast<double>(lens.tri_1e3), lens.err_1e3});
     if (lens.tri_1e6 > 0)
       a.markers.push_back({lens.lens + ": coarsest within 1e-6", static_cast<double>(lens.tri_1e6), lens.err_1e6});
-    b.markers.push_back({lens.lens + ": analytic solids", lens.analytic_trace_ms, 0,
-                         snell::ChartMarker::Kind::vertical_line});
+    if (lens.lens.find("(flat facets)") != std::string::npos)  // once per lens
+      b.markers.push_back({lens.lens.substr(0, lens.lens.find(" (")) + ": analytic solids", lens.analytic_trace_ms, 0,
+                           snell::ChartMarker::Kind::vertical_line});
   }
   if (by_triangles.series.empty()) return;
   // The accuracy asked for, as a flat line across the triangle counts tried: how far off it is.
@@ -525,7 +532,8 @@ int main(int argc, char** argv) {
     }
     std::printf("## 2. Lenses as meshes: analytic LensShape solids and tessellate() meshes in the "
                 "Tracer (refracted path only), against sequential spot()\n\n");
-    const std::vector<MeshSeries> lenses{meshes(singlet, rings, quick, csv), meshes(cooke, rings, quick, csv)};
+    std::vector<MeshSeries> lenses = meshes(singlet, rings, quick, csv);
+    for (MeshSeries& s : meshes(cooke, rings, quick, csv)) lenses.push_back(std::move(s));
     if (csv) std::fclose(csv);
     if (!charts.empty()) {
 #if SNELL_BENCH_HAVE_VIZ

@@ -27,6 +27,28 @@ std::string mesh_array_problem(const TriangleMesh& m) {
       if (v >= nv)
         return "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
                " but there are " + std::to_string(nv) + " vertices";
+  if (m.corner_normals.empty()) return {};
+  if (m.corner_normals.size() != 3 * m.faces.size())
+    return std::to_string(m.corner_normals.size()) + " corner normals for " +
+           std::to_string(m.faces.size()) + " faces (3 per face, or none)";
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const auto& [a, b, c] = m.faces[f];
+    const Vec3d face_normal = cross(m.vertices[b] - m.vertices[a], m.vertices[c] - m.vertices[a]);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d& n = m.corner_normals[3 * f + static_cast<std::size_t>(k)];
+      const bool finite = std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z);
+      const char* what = !finite ? "is not finite"
+                         : (n.x == 0 && n.y == 0 && n.z == 0) ? "is zero"
+                         : !(dot(n, face_normal) > 0) && face_normal != Vec3d{} ? "points behind the face"
+                                                       : nullptr;
+      if (what) {
+        std::ostringstream msg;
+        msg << "face " << f << " corner " << k << ": normal " << n << " " << what << " (normal "
+            << face_normal << ")";
+        return msg.str();
+      }
+    }
+  }
   return {};
 }
 

@@ -49,7 +49,7 @@ struct Pending {
 // One candidate crossing, mesh or analytic, on the way to grouping the coincident ones.
 struct Candidate {
   double t, t_error;
-  Vec3d point, normal;
+  Vec3d point, normal;  // normal: the geometric one (a mesh face's, an analytic surface's)
   std::int32_t object;
   std::optional<Hit> mesh_hit;  // set for mesh faces
   int surface = -1;             // analytic surface
@@ -65,6 +65,9 @@ struct Tracer::Impl {
   Scene scene;
   std::optional<Bvh> bvh;                  // every mesh object, merged
   std::vector<std::int32_t> face_object;   // merged face -> object
+  // Unit shading normals of the merged faces (3 per face; a flat face's own normal where its mesh
+  // has none), or empty when no mesh has any.
+  std::vector<Vec3d> corner_normals;
   std::vector<std::int32_t> analytic;      // analytic objects
   bool mesh_objects_may_touch = false;     // two mesh objects' boxes overlap
   Vec3d lo{inf, inf, inf}, hi{-inf, -inf, -inf};  // bounded objects
@@ -85,6 +88,9 @@ struct Tracer::Impl {
   }
 
   std::vector<std::int32_t> containing(const Vec3d& p) const;
+  /// The normal to refract at: a mesh face's corner normals interpolated at the hit point
+  /// (barycentric, clamped to the face), else the geometric normal.
+  Vec3d shading_normal(const Candidate& c) const;
   std::optional<std::vector<Candidate>> next_interface(const Pending& p) const;
   /// Makes p start on the interface `group` going in `direction`: the surfaces it lies on (never
   /// hit again at t ≈ 0), and its origin spawned off the first mesh face (spawn()), or, with
@@ -114,6 +120,11 @@ void check_closed(const TriangleMesh& m, const std::string& who) {
                          "closed so that inside and outside are defined)");
 }
 
+Vec3d face_normal(const TriangleMesh& m, std::size_t f) {
+  const auto& [a, b, c] = m.faces[f];
+  return cross(m.vertices[b] - m.vertices[a], m.vertices[c] - m.vertices[a]);
+}
+
 bool boxes_overlap(const Vec3d& alo, const Vec3d& ahi, const Vec3d& blo, const Vec3d& bhi) {
   return alo.x <= bhi.x && blo.x <= ahi.x && alo.y <= bhi.y && blo.y <= ahi.y &&
          alo.z <= bhi.z && blo.z <= ahi.z;
@@ -140,9 +151,18 @@ Tracer::Tracer(Scene scene) : impl_(std::make_unique<Impl>()) {
           hi[k] = std::max(hi[k], v[k]);
         }
       }
-      for (const auto& f : mesh->faces) {
-        merged.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+      if (!mesh->corner_normals.empty() && I.corner_normals.size() < 3 * merged.faces.size())
+        for (std::size_t f = I.corner_normals.size() / 3; f < merged.faces.size(); ++f)
+          for (int k = 0; k < 3; ++k) I.corner_normals.push_back(normalized(face_normal(merged, f)));
+      for (std::size_t f = 0; f < mesh->faces.size(); ++f) {
+        const auto& face = mesh->faces[f];
+        merged.faces.push_back({face[0] + base, face[1] + base, face[2] + base});
         I.face_object.push_back(static_cast<std::int32_t>(i));
+        if (!mesh->corner_normals.empty()) {
+          for (int k = 0; k < 3; ++k) I.corner_normals.push_back(normalized(mesh->corner_normals[3 * f + static_cast<std::size_t>(k)]));
+        } else if (!I.corner_normals.empty()) {
+          for (int k = 0; k < 3; ++k) I.corner_normals.push_back(normalized(face_normal(merged, merged.faces.size() - 1)));
+        }
       }
       for (const auto& [blo, bhi] : mesh_boxes)
         if (boxes_overlap(lo, hi, blo, bhi)) I.mesh_objects_may_touch = true;
@@ -196,6 +216,27 @@ int Tracer::medium_at(const Vec3d& p) const {
 
 // The crossings at the nearest interface along p (several when surfaces coincide), or nothing
 // when the ray leaves the scene.
+Vec3d Tracer::Impl::shading_normal(const Candidate& c) const {
+  if (corner_normals.empty() || !c.mesh_hit) return c.normal;
+  const std::size_t f = c.mesh_hit->face;
+  const TriangleMesh& m = bvh->mesh();
+  const auto& [ia, ib, ic] = m.faces[f];
+  const Vec3d &a = m.vertices[ia], &b = m.vertices[ib], &q = m.vertices[ic];
+  // Barycentric weights of the hit point from the sub-triangle areas (signed along the face
+  // normal), clamped to the face: the point lies on it to rounding, and a weight a rounding below
+  // 0 must not flip a corner's contribution.
+  const double area = dot(c.normal, c.normal);
+  double wa = std::max(0.0, dot(cross(q - b, c.point - b), c.normal) / area);
+  double wb = std::max(0.0, dot(cross(a - q, c.point - q), c.normal) / area);
+  double wc = std::max(0.0, 1 - wa - wb);
+  const double sum = wa + wb + wc;
+  wa /= sum, wb /= sum, wc /= sum;
+  const Vec3d n = wa * corner_normals[3 * f] + wb * corner_normals[3 * f + 1] + wc * corner_normals[3 * f + 2];
+  // A zero-area face (no normal of its own to fill in) or opposed corner normals: the face decides.
+  const double length2 = dot(n, n);
+  return length2 > 0 && std::isfinite(length2) ? n : c.normal;
+}
+
 std::optional<std::vector<Candidate>> Tracer::Impl::next_interface(const Pending& p) const {
   std::vector<Candidate> all;
   Ray ray{p.origin, p.direction};
@@ -367,7 +408,18 @@ void Tracer::Impl::trace_one(const SourceRay& source, std::uint32_t index, doubl
     const std::int32_t medium_after = medium_of(after);
     const double n1 = medium(seg.medium).index(lambda);
     const double n2 = medium(medium_after).index(lambda);
-    const Interaction<double> it = interact(p.direction, hit.normal, n1, n2);
+    // Refract at the shading normal; but where the interpolated normal would send the refracted
+    // ray back across the face, or the reflected one through it (grazing rays near a corner whose
+    // normal leans away), the face's own normal decides: every ray keeps the side the media
+    // bookkeeping expects.
+    Interaction<double> it = interact(p.direction, shading_normal(hit), n1, n2);
+    if (hit.mesh_hit && !corner_normals.empty()) {
+      const double side = dot(p.direction, hit.normal);
+      const bool refracted = it.refraction.crossing == Crossing::refracted;
+      const bool reflected_ok = !(dot(it.reflected, hit.normal) * side > 0);
+      const bool refracted_ok = !refracted || dot(it.refraction.direction, hit.normal) * side > 0;
+      if (!reflected_ok || !refracted_ok) it = interact(p.direction, hit.normal, n1, n2);
+    }
 
     // Children, pushed so that the refracted one is traced first.
     struct Child {

@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <iomanip>
 #include <limits>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -73,11 +74,23 @@ void check_face_count(double faces, const TessellationOptions& o, const char* wh
 
 struct Builder {
   TriangleMesh m;
+  /// The true surface's outward normal at a vertex of the surface being built (local
+  /// coordinates), or empty for a flat face, whose corners take the face's own normal. Every face
+  /// gets its three corner normals; tessellate() drops them unless shading normals were asked for.
+  std::function<Vec3d(const Vec3d&)> surface_normal;
   Index add(double x, double y, double z) {
     m.vertices.emplace_back(x, y, z);
     return static_cast<Index>(m.vertices.size() - 1);
   }
-  void face(Index a, Index b, Index c) { m.faces.push_back({a, b, c}); }
+  void face(Index a, Index b, Index c) {
+    m.faces.push_back({a, b, c});
+    if (surface_normal) {
+      for (const Index v : {a, b, c}) m.corner_normals.push_back(surface_normal(m.vertices[v]));
+    } else {
+      const Vec3d n = cross(m.vertices[b] - m.vertices[a], m.vertices[c] - m.vertices[a]);
+      for (int k = 0; k < 3; ++k) m.corner_normals.push_back(n);
+    }
+  }
   // A convex polygon, counter-clockwise seen from outside, as a zig-zag strip of n − 2 triangles.
   void polygon(const std::vector<Index>& v) {
     std::size_t lo = 0, hi = v.size() - 1;
@@ -187,6 +200,7 @@ TriangleMesh sphere_mesh(double r, const TessellationOptions& o) {
   check_face_count(20.0 * static_cast<double>(n) * static_cast<double>(n), o, "sphere");
   const Icosahedron ico;
   Builder b;
+  b.surface_normal = [](const Vec3d& p) { return p; };  // the centre is the origin
   b.m.vertices.reserve(10 * n * n + 2);
   b.m.faces.reserve(20 * n * n);
   const auto add_unit = [&](const Vec3d& u) { return b.add(r * u.x, r * u.y, r * u.z); };
@@ -251,11 +265,13 @@ TriangleMesh cylinder_mesh(const CylinderShape& s, const TessellationOptions& o)
     bottom[i] = b.add(x, y, s.z0);
     top[i] = b.add(x, y, s.z1);
   }
+  b.surface_normal = [](const Vec3d& p) { return Vec3d{p.x, p.y, 0}; };
   for (Index i = 0; i < n; ++i) {
     const Index j = (i + 1) % n;
     b.face(bottom[i], bottom[j], top[j]);
     b.face(bottom[i], top[j], top[i]);
   }
+  b.surface_normal = nullptr;  // the caps are flat
   std::vector<Index> seen_from_below(n);
   for (Index k = 0; k < n; ++k) seen_from_below[k] = bottom[(n - k) % n];
   b.polygon(seen_from_below);
@@ -381,6 +397,17 @@ std::vector<Index> lens_surface(Builder& b, const Conic& s, double z_vertex, con
     return v;
   };
   const std::size_t m = p.r.size() - 1;
+  // The conic's normal ∝ ∇(z − sag) = (−c x/w, −c y/w, 1) (d sag/dr = c r / w), outward +z for
+  // the back surface (up), −z for the front; flat surfaces keep the face normal.
+  if (p.flat) {
+    b.surface_normal = nullptr;
+  } else {
+    const double sign = up ? 1 : -1;
+    b.surface_normal = [s, sign](const Vec3d& q) {
+      const double w = s.w(std::hypot(q.x, q.y));
+      return Vec3d{-sign * s.c * q.x / w, -sign * s.c * q.y / w, sign};
+    };
+  }
   if (p.flat) {
     std::vector<Index> v = ring(p.r[0], rim);
     if (up) {
@@ -433,6 +460,7 @@ TriangleMesh lens_mesh(const LensShape& s, const TessellationOptions& o) {
   const std::vector<Index> rf = lens_surface(b, front, 0, pf, rim, /*up=*/false);
   const std::vector<Index> rb = lens_surface(b, back, s.thickness, pb, rim, /*up=*/true);
   const auto n = static_cast<Index>(rim);
+  b.surface_normal = [](const Vec3d& q) { return Vec3d{q.x, q.y, 0}; };  // the edge cylinder
   for (Index i = 0; i < n; ++i) {
     const Index j = (i + 1) % n;
     b.face(rf[i], rf[j], rb[j]);  // outward: radially out, like a cylinder's side
@@ -473,6 +501,12 @@ TriangleMesh tessellate(const AnalyticSolid& solid, const TessellationOptions& o
   }
   const RigidTransform& t = solid.placement();
   for (Vec3d& v : local.vertices) v = t.to_world_point(v);
+  if (o.shading_normals) {
+    for (Vec3d& n : local.corner_normals) n = normalized(t.to_world_vector(n));
+  } else {
+    local.corner_normals.clear();
+    local.corner_normals.shrink_to_fit();
+  }
   return local;
 }
 

@@ -13,6 +13,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Needs ../shared/data/lenses/singlet_nbk7_f100.json and its .reference.json.
 snell_add_test(lens_file_test SOURCES lens_file_test.cpp LIBS snell::geometry nlohmann_json::nlohmann_json)
 snell_add_test(tessellate_test SOURCES tessellate_test.cpp LIBS snell::geometry)
+snell_add_test(shading_normals_test SOURCES shading_normals_test.cpp LIBS snell::geometry)
 snell_add_test(prism_tumbler_test SOURCES prism_tumbler_test.cpp LIBS snell::geometry)
 snell_add_test(scene_file_test SOURCES scene_file_test.cpp LIBS snell::geometry)
 # Zemax .zmx files: the hand-written ones in data/, checked against ../shared/data/lenses/; the

@@ -11,7 +11,9 @@
 #include <functional>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace {
@@ -374,3 +376,93 @@ TEST(TessellateErrors, TooManyFacesNamesTheCount) {
 }
 
 }  // namespace
+
+namespace {
+
+// The outward normal of the solid's surface that contains all three (local) points, computed
+// here from the shape parameters (the lens's sag slope by central differences of conic_sag):
+// the face's surface is the first of (front, back, edge) / (caps, side) on which all three
+// vertices lie. nullopt for a box or slab face (flat: its own normal is the answer).
+std::optional<Vec3d> surface_normal(const snell::ShapeParameters& shape, const Vec3d (&v)[3]) {
+  constexpr double kOn = 1e-9;
+  const auto all = [&](const std::function<bool(const Vec3d&)>& on) { return on(v[0]) && on(v[1]) && on(v[2]); };
+  const Vec3d& p = v[0];  // the corner whose normal is wanted
+  if (const auto* s = std::get_if<snell::SphereShape>(&shape)) return p * (1 / s->radius);
+  if (const auto* c = std::get_if<snell::CylinderShape>(&shape)) {
+    // A cap's vertices are all on the rim too: caps first, by z.
+    for (const double z : {c->z0, c->z1})
+      if (all([&](const Vec3d& q) { return std::fabs(q.z - z) <= kOn; })) return Vec3d{0, 0, z == c->z1 ? 1.0 : -1.0};
+    return Vec3d{p.x, p.y, 0};
+  }
+  if (const auto* l = std::get_if<snell::LensShape>(&shape)) {
+    const auto slope = [](double c, double k, double r) {
+      const double d = 1e-6;
+      return r < d ? c * r : (conic_sag(c, k, r + d) - conic_sag(c, k, r - d)) / (2 * d);
+    };
+    const auto normal_of = [&](double c, double k, double sign) {
+      const double r = std::hypot(p.x, p.y), s = slope(c, k, r);
+      return r == 0 ? Vec3d{0, 0, sign} : Vec3d{-sign * s * p.x / r, -sign * s * p.y / r, sign};
+    };
+    if (all([&](const Vec3d& q) { return std::fabs(q.z - conic_sag(l->front.curvature, l->front.conic, std::hypot(q.x, q.y))) <= kOn; }))
+      return normal_of(l->front.curvature, l->front.conic, -1);
+    if (all([&](const Vec3d& q) { return std::fabs(q.z - l->thickness - conic_sag(l->back.curvature, l->back.conic, std::hypot(q.x, q.y))) <= kOn; }))
+      return normal_of(l->back.curvature, l->back.conic, 1);
+    return Vec3d{p.x, p.y, 0};  // the edge cylinder
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TEST_P(Tessellate, ShadingNormalsAreTheTrueSurfaceNormalsAtTheCorners) {
+  // With shading_normals every corner carries the unit outward normal of the surface its face lies
+  // on, at that vertex, in world coordinates; flat faces their own normal. Against normals computed
+  // here: 1e-7 rad (the central-difference slope's error, ~1e-10, with margin; the sphere's and
+  // cylinder's are exact to rounding), and the mesh passes mesh_array_problem (every corner normal
+  // on the outward side of its face). Without the option there are none.
+  const Case c = cases()[static_cast<std::size_t>(GetParam())];
+  for (const auto& placement : kPlacements) {
+    SCOPED_TRACE(c.name + (placement.translation.z != 0 ? " (placed)" : " (at origin)"));
+    const AnalyticSolid solid(c.shape, placement);
+    snell::TessellationOptions o;
+    o.tolerance = 0.01;
+    EXPECT_TRUE(snell::tessellate(solid, o).corner_normals.empty());
+    o.shading_normals = true;
+    const TriangleMesh m = snell::tessellate(solid, o);
+    ASSERT_EQ(m.corner_normals.size(), 3 * m.faces.size());
+    EXPECT_EQ(snell::mesh_array_problem(m), "");
+    double worst = 0;
+    for (std::size_t f = 0; f < m.faces.size(); ++f) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3d& n = m.corner_normals[3 * f + static_cast<std::size_t>(k)];
+        EXPECT_NEAR(snell::norm(n), 1, 1e-15);
+        Vec3d local[3];
+        for (int j = 0; j < 3; ++j) local[j] = placement.to_local_point(m.vertices[m.faces[f][(k + j) % 3]]);
+        std::optional<Vec3d> want = surface_normal(c.shape, local);
+        const Vec3d want_world = want ? placement.to_world_vector(*want)
+                                      : snell::cross(m.vertices[m.faces[f][1]] - m.vertices[m.faces[f][0]],
+                                                     m.vertices[m.faces[f][2]] - m.vertices[m.faces[f][0]]);
+        const double angle = std::atan2(snell::norm(snell::cross(n, want_world)), snell::dot(n, want_world));
+        worst = std::max(worst, angle);
+      }
+    }
+    EXPECT_LE(worst, 1e-7);
+  }
+}
+
+TEST(MeshArrays, BadCornerNormalsAreNamed) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.faces = {{0, 1, 2}};
+  m.corner_normals = {{0, 0, 1}, {0, 0, 1}};
+  EXPECT_EQ(snell::mesh_array_problem(m), "2 corner normals for 1 faces (3 per face, or none)");
+  m.corner_normals = {{0, 0, 1}, {0, 0, 0}, {0, 0, 1}};
+  EXPECT_NE(snell::mesh_array_problem(m).find("face 0 corner 1: normal (0, 0, 0) is zero"), std::string::npos)
+      << snell::mesh_array_problem(m);
+  m.corner_normals = {{0, 0, 1}, {0, 0, 1}, {0, 0.1, -1}};
+  EXPECT_NE(snell::mesh_array_problem(m).find("face 0 corner 2: normal (0, 0.1, -1) points behind the face"), std::string::npos)
+      << snell::mesh_array_problem(m);
+  m.corner_normals = {{NAN, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  EXPECT_NE(snell::mesh_array_problem(m).find("face 0 corner 0"), std::string::npos);
+  EXPECT_NE(snell::mesh_array_problem(m).find("is not finite"), std::string::npos);
+}

@@ -25,6 +25,10 @@ struct TessellationOptions {
   double tolerance = 1e-3;          ///< mm, max distance of the mesh from the true surface
   double slab_half_width = 100;     ///< mm
   std::size_t max_faces = 20'000'000;
+  /// Also give every face corner the true surface's normal there (TriangleMesh::corner_normals;
+  /// flat faces: their own normal), so that the tracer refracts as at the smooth surface. Curved
+  /// surfaces then need far fewer triangles for a given ray-angle accuracy (docs/MESHES.md).
+  bool shading_normals = false;
 };
 
 TriangleMesh tessellate(const AnalyticSolid& solid, const TessellationOptions& options = {});
