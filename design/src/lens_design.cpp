@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -141,6 +142,117 @@ void validate(const LensDesignProblem& problem) {
   if (m.rings < 1 || m.arms < 1)
     bad("merit.rings = " + std::to_string(m.rings) + ", merit.arms = " + std::to_string(m.arms) +
         ": both must be at least 1");
+  if (!(m.wavelength_um > 0) || !std::isfinite(m.wavelength_um))
+    bad("merit.wavelength_um = " + number(m.wavelength_um) + " is not positive and finite");
+  if (m.stop_surface < 1 || m.stop_surface > surfaces)
+    bad("merit.stop_surface = " + std::to_string(m.stop_surface) + " is not a surface of the lens (1.." +
+        std::to_string(surfaces) + ")");
+  if (!m.fields.empty() && m.field_deg != 0)
+    bad("merit.field_deg = " + number(m.field_deg) +
+        " beside merit.fields: give the field once (field_deg only for the one-field default)");
+  double field_total = m.fields.empty() ? 1 : 0, wavelength_total = m.wavelengths.empty() ? 1 : 0;
+  for (std::size_t i = 0; i < m.fields.size(); ++i) {
+    const MeritField& f = m.fields[i];
+    const std::string name = "merit.fields[" + std::to_string(i) + "]";
+    if (!(f.weight >= 0) || !std::isfinite(f.weight))
+      bad(name + ".weight = " + number(f.weight) + " is not a finite number ≥ 0");
+    if (!std::isfinite(f.field.value)) bad(name + ".field.value = " + number(f.field.value) + " is not finite");
+    if (f.field.kind == Field::Kind::angle && !(std::fabs(f.field.value) < 90))
+      bad(name + ": field angle " + number(f.field.value) + "° is not in (-90, 90)");
+    if (f.field.kind == Field::Kind::object_height && std::isinf(lens.object_distance))
+      bad(name + ": an object height " + number(f.field.value) +
+          " mm, but the object is at infinity (lens.object_distance): use a field angle");
+    field_total += f.weight;
+  }
+  for (std::size_t i = 0; i < m.wavelengths.size(); ++i) {
+    const MeritWavelength& w = m.wavelengths[i];
+    const std::string name = "merit.wavelengths[" + std::to_string(i) + "]";
+    if (!(w.wavelength_um > 0) || !std::isfinite(w.wavelength_um))
+      bad(name + ".wavelength_um = " + number(w.wavelength_um) + " is not positive and finite");
+    if (!(w.weight >= 0) || !std::isfinite(w.weight))
+      bad(name + ".weight = " + number(w.weight) + " is not a finite number ≥ 0");
+    wavelength_total += w.weight;
+  }
+  if (m.weight > 0 && field_total == 0)
+    bad("no fields: every merit.fields[i].weight is 0 (merit.weight = 0 turns the rays off)");
+  if (m.weight > 0 && wavelength_total == 0)
+    bad("no wavelengths: every merit.wavelengths[i].weight is 0 (merit.weight = 0 turns the rays "
+        "off)");
+}
+
+// The start lens with the aspheric coefficients that are variables padded into existence, the
+// variables' slots and their start values.
+struct Start {
+  SequentialLens lens;
+  std::vector<LensVariableSlot> slots;
+  std::vector<double> x;
+};
+Start start_of(const LensDesignProblem& problem) {
+  Start st;
+  st.lens = problem.lens;
+  for (const LensVariable& v : problem.variables) {
+    double& value = slot(st.lens.surfaces[v.surface - 1], v);
+    st.slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
+                        v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
+    st.x.push_back(value);
+  }
+  return st;
+}
+
+// The merit's ray residuals on the start lens (see merit_ray_residuals); false when ray aiming
+// cannot find a pupil ray. *total_weight = Σ field weight × wavelength weight.
+bool ray_residuals(const LensDesignProblem& problem, const Start& st,
+                   std::vector<TransverseRayResidual>& out, double* total_weight) {
+  const TransverseMerit& m = problem.merit;
+  out.clear();
+  const std::vector<MeritField> fields =
+      m.fields.empty() ? std::vector<MeritField>{{Field::angle(m.field_deg), 1}} : m.fields;
+  const std::vector<MeritWavelength> wavelengths =
+      m.wavelengths.empty() ? std::vector<MeritWavelength>{{m.wavelength_um, 1}} : m.wavelengths;
+  double total = 0;
+  for (const MeritField& f : fields)
+    for (const MeritWavelength& w : wavelengths) total += f.weight * w.weight;
+  if (total_weight) *total_weight = total;
+  if (m.weight == 0) return true;
+  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
+  const BeamOptions beam_options{.stop_surface = m.stop_surface, .aim = m.aim};
+  const std::vector<ConicSurface<double>> primary = conic_surfaces(st.lens, m.wavelength_um);
+  const double n_primary = st.lens.object_medium.index(m.wavelength_um);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const auto beam = [&](double wavelength) {
+      try {
+        return Beam(st.lens, wavelength, fields[i].field, m.epd, beam_options);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput("optimize_lens: merit.fields[" + std::to_string(i) + "] at " +
+                           number(wavelength) + " µm: " + e.what());
+      }
+    };
+    const std::optional<LaunchedRay> chief_ray = beam(m.wavelength_um).ray(0, 0);
+    if (!chief_ray) return false;
+    const TransverseRayResidual::Ray chief{chief_ray->origin, chief_ray->direction};
+    for (const MeritWavelength& w : wavelengths) {
+      const double weight = fields[i].weight * w.weight;
+      if (weight == 0) continue;
+      const Beam b = beam(w.wavelength_um);
+      const bool is_primary = w.wavelength_um == m.wavelength_um;
+      const std::vector<ConicSurface<double>> surfaces =
+          is_primary ? primary : conic_surfaces(st.lens, w.wavelength_um);
+      const double n_object = st.lens.object_medium.index(w.wavelength_um);
+      for (const PupilPoint& pp : pupil) {
+        const std::optional<LaunchedRay> r = b.ray(pp.x, pp.y);
+        if (!r) return false;
+        const TransverseRayResidual::Ray ray{r->origin, r->direction};
+        const double ray_w = pp.weight * ray_weight * weight;
+        if (is_primary)
+          out.emplace_back(surfaces, n_object, st.slots, ray, chief, m.z_image, ray_w);
+        else
+          out.emplace_back(surfaces, n_object, primary, n_primary, st.slots, ray, chief, m.z_image,
+                           ray_w);
+      }
+    }
+  }
+  return true;
 }
 
 // Stops a Ceres solve once the same free variables have sat on their bounds for kStreak successful
@@ -178,6 +290,13 @@ class BoundWatch final : public ceres::IterationCallback {
 };
 
 }  // namespace
+
+std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem) {
+  validate(problem);
+  std::vector<TransverseRayResidual> out;
+  if (!ray_residuals(problem, start_of(problem), out, nullptr)) out.clear();
+  return out;
+}
 
 std::ostream& operator<<(std::ostream& os, LensParameter p) {
   switch (p) {
@@ -258,37 +377,30 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   if (!options.IsValid(&error)) throw InvalidInput("optimize_lens: " + error);
 
   const TransverseMerit& m = problem.merit;
-  // The start, with the aspheric coefficients that are variables padded into existence.
-  SequentialLens start_lens = problem.lens;
-  std::vector<LensVariableSlot> slots;
-  std::vector<double> x;
-  for (const LensVariable& v : problem.variables) {
-    double& value = slot(start_lens.surfaces[v.surface - 1], v);
-    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
-                     v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
-    x.push_back(value);
-  }
+  Start st = start_of(problem);
+  const SequentialLens& start_lens = st.lens;
+  const std::vector<LensVariableSlot>& slots = st.slots;
+  std::vector<double>& x = st.x;
   const std::vector<ConicSurface<double>> surfaces = conic_surfaces(start_lens, m.wavelength_um);
   const double n_object = problem.lens.object_medium.index(m.wavelength_um);
-  const double a = m.field_deg * std::numbers::pi / 180;
-  const Vec3d direction{0, std::sin(a), std::cos(a)};
-  const TransverseRayResidual::Ray chief{{0, 0, 0}, direction};
   const double h = m.epd / 2;
   const std::vector<LensVariable>& variables = problem.variables;
 
-  const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
+  std::vector<TransverseRayResidual> merit_rays;
+  double total_weight = 1;
+  const bool launched = ray_residuals(problem, st, merit_rays, &total_weight);
   const std::size_t nv = x.size();
   // One Ceres problem over the variables, with the variables in `fixed` held constant (a
   // SubsetManifold) and the others' bounds given to Ceres.
-  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  // The ray cost is weight² × ½ Σ w_f w_λ (mean square spot radius), so the RMS spot over every
+  // field and wavelength (weighted as spot() weights its rays) is √(2 cost / (weight² Σ w_f w_λ)).
+  const double ray_weight = m.weight * m.weight * total_weight;
   const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed,
                          bool rays_only = false) {
     if (m.weight > 0)
-      for (const PupilPoint& pp : pupil) {
+      for (const TransverseRayResidual& r : merit_rays) {
         using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
-        auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
-                                                        {{pp.x * h, pp.y * h, 0}, direction},
-                                                        chief, m.z_image, pp.weight * ray_weight));
+        auto* cost = new Cost(new TransverseRayResidual(r));
         cost->AddParameterBlock(static_cast<int>(nv));
         cost->SetNumResiduals(TransverseRayResidual::num_residuals);
         target.AddResidualBlock(cost, nullptr, x.data());
@@ -336,7 +448,13 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   LensDesign design;
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
-  s.rays = m.weight > 0 ? static_cast<int>(pupil.size()) : 0;
+  s.rays = static_cast<int>(merit_rays.size());
+  if (!launched) {
+    s.termination = LensDesignTermination::failure;
+    s.message = "at the start ray aiming cannot find a pupil ray through the stop";
+    s.rays = 0;
+    return design;
+  }
   // The ray part of the cost at x, as an RMS spot radius (0 without rays).
   const auto ray_rms = [&]() {
     if (m.weight == 0) return 0.0;
@@ -435,7 +553,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     s.message = "stopped on an active bound with the iteration or active-set budget spent";
   }
   s.final_cost = summary.final_cost;
-  // The quadrature weights sum to 1, so 2·(ray cost)/weight² is the weighted mean square radius.
+  // The quadrature weights sum to 1, so 2·(ray cost)/(weight² Σ w_f w_λ) is the weighted mean
+  // square radius.
   s.final_rms = ray_rms();
   return design;
 }

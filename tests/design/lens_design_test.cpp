@@ -2,6 +2,7 @@
 // (optimize_lens): agreement with trace_real_ray, Jacobians against Ridders' differences, and
 // oracles with closed-form optima, each from a generic start far from the answer.
 #include <snell/core/error.hpp>
+#include <snell/core/lens_analysis.hpp>
 #include <snell/core/real_ray.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/design/lens_design.hpp>
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -1096,6 +1098,183 @@ TEST(OptimizeLens, ThicknessAndAsphericVariablesRecoverKnownAnswers) {
     EXPECT_LE(std::fabs(a[0]), 1e-17);
     EXPECT_LE(std::fabs(a[1]), 1e-19);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The merit over several fields and wavelengths (merit_ray_residuals)
+
+// Evaluates every residual at x (values, and the Jacobian when `jacobian` is given), in order.
+bool evaluate_merit(const std::vector<snell::TransverseRayResidual>& rays, std::vector<double> x,
+                    std::vector<double>& r, std::vector<double>* jacobian = nullptr) {
+  r.clear();
+  if (jacobian) jacobian->clear();
+  for (const snell::TransverseRayResidual& ray : rays) {
+    Cost cost(new snell::TransverseRayResidual(ray));
+    cost.AddParameterBlock(static_cast<int>(x.size()));
+    cost.SetNumResiduals(2);
+    const double* parameters[] = {x.data()};
+    double out[2];
+    std::vector<double> jac(2 * x.size());
+    double* jacobians[] = {jac.data()};
+    if (!cost.Evaluate(parameters, out, jacobian ? jacobians : nullptr)) return false;
+    r.insert(r.end(), out, out + 2);
+    if (jacobian) jacobian->insert(jacobian->end(), jac.begin(), jac.end());
+  }
+  return true;
+}
+
+// One field and one wavelength, stop at surface 1, object at infinity: the merit launched through
+// core's Beam must be the merit before Beam (origins (Px, Py)·EPD/2 on z = 0, the collimated
+// direction (0, sin a, cos a), the chief ray through (0, 0, 0)), bit for bit: Beam's origin is the
+// entrance-pupil point (z_entrance = 0 exactly for a stop at surface 1) plus (−0/cos a)·d = −0,
+// so x + (−0) = x, and Px·EPD/2 = Px·(EPD/2) exactly (a division by 2). Values and Jacobians
+// compared with ==.
+TEST(MeritRayResiduals, OneFieldOneWavelengthIsTheMeritBeforeBeamBitForBit) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 45.0, -0.5, 6, snell::material("N-BK7")),
+                     surface(-1 / 120.0, 1.5, 70, Medium())};
+  p.lens.surfaces[1].aspheric = {2e-6, -1e-9};
+  p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic},
+                 {2, LensParameter::curvature}, {.surface = 2, .parameter = LensParameter::aspheric, .order = 4},
+                 {1, LensParameter::thickness}};
+  p.merit.epd = 20, p.merit.z_image = 76, p.merit.field_deg = 3.5;
+  const std::vector<snell::TransverseRayResidual> now = snell::merit_ray_residuals(p);
+  const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
+                                                      {0, LensParameter::conic},
+                                                      {1, LensParameter::curvature},
+                                                      {1, LensParameter::aspheric, 0},
+                                                      {0, LensParameter::thickness}};
+  const double a = p.merit.field_deg * std::numbers::pi / 180, h = p.merit.epd / 2;
+  const Vec3d d{0, std::sin(a), std::cos(a)};
+  std::vector<snell::TransverseRayResidual> before;
+  const auto surfaces = snell::conic_surfaces(p.lens, p.merit.wavelength_um);
+  for (const snell::PupilPoint& pp : snell::gaussian_quadrature(p.merit.rings, p.merit.arms))
+    before.emplace_back(surfaces, 1.0, slots, snell::TransverseRayResidual::Ray{{pp.x * h, pp.y * h, 0}, d},
+                        snell::TransverseRayResidual::Ray{{0, 0, 0}, d}, p.merit.z_image, pp.weight);
+  ASSERT_EQ(now.size(), before.size());
+  for (const std::vector<double>& x :
+       {std::vector<double>{1 / 45.0, -0.5, -1 / 120.0, 2e-6, 6},
+        std::vector<double>{1 / 50.0, -0.3, -1 / 100.0, 3e-6, 5.5}}) {
+    std::vector<double> r_now, r_before, j_now, j_before;
+    ASSERT_TRUE(evaluate_merit(now, x, r_now, &j_now));
+    ASSERT_TRUE(evaluate_merit(before, x, r_before, &j_before));
+    ASSERT_EQ(r_now.size(), r_before.size());
+    for (std::size_t i = 0; i < r_now.size(); ++i) EXPECT_EQ(r_now[i], r_before[i]) << i;
+    for (std::size_t i = 0; i < j_now.size(); ++i) EXPECT_EQ(j_now[i], j_before[i]) << i;
+  }
+}
+
+// Two wavelengths (F and C, weights 0.6 and 0.4) about the chief ray at the primary d line, an
+// off-axis field, the stop at surface 2 (so the entrance pupil is not surface 1's plane): the
+// merit's cost ½ Σ|r|² must be ½ Σ w_λ × (mean square spot about the d chief ray), that mean
+// computed independently by core's spot() (trace_real_rays, the polychromatic spot about the
+// primary beam's chief ray; the d beam is given weight 0 so that it is the reference without
+// contributing). The traces are bit-identical (trace_conic_ray<double> is trace_real_ray's
+// arithmetic); the sums differ in order only, so 1e-13 relative (a few hundred u over 48 terms
+// with margin).
+TEST(MeritRayResiduals, TwoWavelengthCostIsTheWeightedPolychromaticSpotAboutThePrimaryChief) {
+  const double d_line = 0.5875618, f_line = 0.4861327, c_line = 0.6562725;
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, snell::material("N-BK7")),
+                     surface(-1 / 300.0, 0, 2, Medium()),
+                     surface(0, 0, 95, Medium())};
+  p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
+  p.merit.epd = 20, p.merit.z_image = 102, p.merit.stop_surface = 3;
+  p.merit.fields = {{snell::Field::angle(2)}};
+  p.merit.wavelengths = {{f_line, 0.6}, {c_line, 0.4}};
+  const std::vector<snell::TransverseRayResidual> rays = snell::merit_ray_residuals(p);
+  ASSERT_EQ(rays.size(), 48u);
+  std::vector<double> r;
+  ASSERT_TRUE(evaluate_merit(rays, {1 / 60.0, -1 / 300.0}, r));
+  double cost = 0;
+  for (const double v : r) cost += 0.5 * v * v;
+
+  const std::vector<snell::Beam> beams = {
+      snell::Beam(p.lens, d_line, snell::Field::angle(2), 20, {.stop_surface = 3, .weight = 0}),
+      snell::Beam(p.lens, f_line, snell::Field::angle(2), 20, {.stop_surface = 3, .weight = 0.6}),
+      snell::Beam(p.lens, c_line, snell::Field::angle(2), 20, {.stop_surface = 3, .weight = 0.4})};
+  const snell::SpotFigures spot =
+      snell::spot(p.lens, beams, snell::gaussian_quadrature(4, 6), p.merit.z_image);
+  ASSERT_EQ(spot.rays, 3 * 24);
+  const double want = 0.5 * (0.6 + 0.4) * spot.rms_chief * spot.rms_chief;
+  std::cout << "two-wavelength merit: cost " << cost << ", from spot() " << want << ", relative "
+            << relative(cost, want) << " (RMS about the d chief ray " << spot.rms_chief << " mm)\n";
+  EXPECT_LE(relative(cost, want), 1e-13);
+  // The same through optimize_lens's own accounting: its initial cost and RMS spot.
+  snell::LensDesignOptions one;
+  one.max_num_iterations = 1;
+  const snell::LensDesign d = snell::optimize_lens(p, one);
+  EXPECT_LE(relative(d.summary.initial_cost, want), 1e-13) << d.summary;
+  EXPECT_LE(relative(d.summary.initial_rms, spot.rms_chief), 1e-13) << d.summary;
+  EXPECT_EQ(d.summary.rays, 48);
+}
+
+// A finite object and two weighted fields: each field's rays are measured from its own chief ray,
+// and a field of weight 0 adds nothing.
+TEST(MeritRayResiduals, FieldWeightsScaleEachFieldsSpot) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, snell::material("N-BK7")),
+                     surface(-1 / 300.0, 0, 150, Medium())};
+  p.lens.object_distance = 300;
+  p.variables = {{1, LensParameter::curvature}};
+  p.merit.epd = 15, p.merit.z_image = 150;
+  const auto cost_of = [&](std::vector<snell::MeritField> fields) {
+    p.merit.fields = std::move(fields);
+    std::vector<double> r;
+    EXPECT_TRUE(evaluate_merit(snell::merit_ray_residuals(p), {1 / 60.0}, r));
+    double c = 0;
+    for (const double v : r) c += 0.5 * v * v;
+    return c;
+  };
+  const double on = cost_of({{snell::Field::object_height(0)}});
+  const double off = cost_of({{snell::Field::object_height(8)}});
+  const double both = cost_of({{snell::Field::object_height(0), 0.25}, {snell::Field::object_height(8), 2}});
+  EXPECT_LE(relative(both, 0.25 * on + 2 * off), 1e-14);
+  EXPECT_EQ(cost_of({{snell::Field::object_height(0)}, {snell::Field::object_height(8), 0}}), on);
+  // Independently: the off-axis spot about its own chief ray, from core's spot().
+  const snell::Beam beam(p.lens, 0.5875618, snell::Field::object_height(8), 15);
+  const snell::SpotFigures spot = snell::spot(p.lens, beam, snell::gaussian_quadrature(4, 6), 150);
+  EXPECT_LE(relative(off, 0.5 * spot.rms_chief * spot.rms_chief), 1e-13);
+}
+
+TEST(MeritRayResiduals, BadFieldsAndWavelengthsThrowNamingThem) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, snell::material("N-BK7")),
+                     surface(-1 / 300.0, 0, 95, Medium())};
+  p.variables = {{1, LensParameter::curvature}};
+  p.merit.epd = 20, p.merit.z_image = 100;
+  const auto message = [&]() -> std::string {
+    try {
+      snell::optimize_lens(p);
+    } catch (const snell::InvalidInput& e) {
+      return e.what();
+    }
+    return "(no exception)";
+  };
+  p.merit.fields = {{snell::Field::angle(0)}, {snell::Field::angle(3), -1}};
+  EXPECT_NE(message().find("merit.fields[1].weight = -1"), std::string::npos) << message();
+  p.merit.fields = {{snell::Field::angle(0), 0}};
+  EXPECT_NE(message().find("no fields"), std::string::npos) << message();
+  p.merit.fields = {{snell::Field::angle(95)}};
+  EXPECT_NE(message().find("merit.fields[0]: field angle 95"), std::string::npos) << message();
+  p.merit.fields = {{snell::Field::object_height(5)}};
+  EXPECT_NE(message().find("merit.fields[0]: an object height"), std::string::npos) << message();
+  p.merit.fields = {{snell::Field::angle(1)}};
+  p.merit.field_deg = 2;
+  EXPECT_NE(message().find("merit.field_deg = 2 beside merit.fields"), std::string::npos) << message();
+  p.merit.field_deg = 0;
+  p.merit.wavelengths = {{0.55}, {std::nan("")}};
+  EXPECT_NE(message().find("merit.wavelengths[1].wavelength_um = nan"), std::string::npos) << message();
+  p.merit.wavelengths = {{0.55, -0.5}};
+  EXPECT_NE(message().find("merit.wavelengths[0].weight = -0.5"), std::string::npos) << message();
+  p.merit.wavelengths = {{0.55, 0}};
+  EXPECT_NE(message().find("no wavelengths"), std::string::npos) << message();
+  p.merit.wavelengths.clear();
+  p.merit.wavelength_um = std::nan("");
+  EXPECT_NE(message().find("merit.wavelength_um = nan"), std::string::npos) << message();
+  p.merit.wavelength_um = 0.55;
+  p.merit.stop_surface = 3;
+  EXPECT_NE(message().find("merit.stop_surface = 3"), std::string::npos) << message();
 }
 
 }  // namespace

@@ -5,8 +5,9 @@
 // coefficients and thicknesses of a sequential lens (every other parameter frozen, each variable
 // optionally bounded) to minimise the transverse ray error on a fixed image plane — one residual
 // pair per ray of a Gaussian-quadrature pupil (Forbes 1988, gaussian_quadrature() in
-// sequential.hpp), each ray's error from the chief ray scaled by √(quadrature weight), so that
-// ½|r|² is half the weighted mean square spot radius — plus any operands (LensOperand: EFL and
+// sequential.hpp) per field per wavelength, each ray's error from its field's chief ray at the
+// primary wavelength scaled by √(quadrature weight × field weight × wavelength weight), so that
+// ½|r|² is half the weighted mean square (polychromatic) spot radius — plus any operands (LensOperand: EFL and
 // Seidel S_I targets, centre and edge thickness hinges; paraxial_residual.hpp). Ceres'
 // Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through the
 // real-ray trace (TransverseRayResidual, core/real_ray.hpp) and the paraxial trace: exact
@@ -34,8 +35,13 @@
 // same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
 // bounds, a surface with more than 7 aspheric coefficients, an operand with a non-finite target or
 // a non-positive weight, an EFL target of 0, a hinge on a surface with no gap after it or an edge
-// hinge without a positive height, merit.weight = 0 with no operands, options for which IsValid()
-// is false.
+// hinge without a positive height, merit.weight = 0 with no operands, a merit field or wavelength
+// weight that is negative or not finite (merit.fields[i].weight, merit.wavelengths[i].weight), a
+// wavelength that is not positive and finite, a field Beam cannot launch (merit.fields[i]: an
+// angle not in (−90°, 90°), an object height with the object at infinity), field_deg ≠ 0 beside
+// merit.fields, every field × wavelength weight 0, a stop that is not a surface, options for
+// which IsValid() is false.
+#include <snell/core/beam.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
@@ -63,19 +69,52 @@ struct LensVariable {
 std::ostream& operator<<(std::ostream& os, LensParameter p);
 std::ostream& operator<<(std::ostream& os, const LensVariable& v);
 
-/// The transverse-ray merit: a collimated beam at field angle field_deg (y–z plane, direction
-/// (0, sin a, cos a)) through the pupil points (Px, Py)·epd/2 of the plane z = 0 (surface 1's
-/// vertex plane, the stop; no ray aiming), onto the fixed image plane z = z_image.
+/// One field of the merit and its weight (≥ 0): a field angle, or an object height when the
+/// lens's object_distance is finite (core/beam.hpp's Field).
+struct MeritField {
+  Field field;
+  double weight = 1;
+};
+
+/// One wavelength of the merit and its weight (≥ 0); the glass indices are Medium::index there.
+struct MeritWavelength {
+  double wavelength_um = 0.5875618;
+  double weight = 1;
+};
+
+/// The transverse-ray merit. Each field's rays at each wavelength are launched as core's Beam
+/// launches them (beam.hpp): from the lens's object (at infinity: a collimated beam; at
+/// object_distance: a point of the object plane) through the pupil points (Px, Py) of the paraxial
+/// entrance pupil of surface `stop_surface` (diameter epd), or, with `aim`, of the real stop. The
+/// launch points and directions are computed ONCE, in double, on the start lens, and stay fixed
+/// while the variables move (an entrance pupil that moves with the variables is not followed).
+/// Every ray lands on the fixed plane z = z_image and is measured from its own field's chief ray
+/// (pupil centre) at the primary wavelength `wavelength_um`, the reference of a polychromatic spot
+/// about the chief ray, scaled by √(quadrature weight × field weight × wavelength weight): the
+/// ray part of the cost is weight² × ½ Σ_fields Σ_wavelengths w_f w_λ × (mean square spot radius
+/// about that field's primary chief ray).
+///
+/// The default is one field (the angle field_deg) at one wavelength (wavelength_um), weights 1:
+///   merit.fields = {{snell::Field::angle(0)}, {snell::Field::angle(5), 0.5}};   // field_deg 0
+///   merit.wavelengths = {{0.5875618}, {0.4861327}, {0.6562725}};               // d, F, C
 struct TransverseMerit {
+  /// The primary wavelength: every chief ray (the reference of the spot) and the paraxial operands
+  /// are traced at it; the merit's only wavelength when `wavelengths` is empty.
   double wavelength_um = 0.5875618;  ///< d line
   double epd = 0;                    ///< entrance pupil diameter, mm
   double z_image = 0;                ///< the image plane, mm from surface 1's vertex
+  /// The merit's one field angle (degrees, y–z plane, direction (0, sin a, cos a)) when `fields`
+  /// is empty; must be 0 when `fields` is given (the field is said once).
   double field_deg = 0;
   int rings = 4;  ///< Gaussian quadrature: exact for r^(2k) up to k = 2 rings − 1
   int arms = 6;
   /// Multiplies every ray residual (the ray part of the cost is weight² × ½ the mean square spot
   /// radius); 0 = no ray merit, no rays traced (a purely paraxial merit: operands only).
   double weight = 1;
+  std::vector<MeritField> fields;            ///< empty: {Field::angle(field_deg), 1}
+  std::vector<MeritWavelength> wavelengths;  ///< empty: {wavelength_um, 1}
+  int stop_surface = 1;  ///< the aperture stop (1-based); it fixes the entrance pupil
+  bool aim = false;      ///< real-ray aiming at the stop (BeamOptions::aim), on the start lens
 };
 
 /// A paraxial operand (paraxial_residual.hpp), from the y–nu trace at merit.wavelength_um: the EFL
@@ -153,6 +192,13 @@ struct LensDesign {
   SequentialLens lens;  ///< the optimised lens (the start when the start cannot be traced)
   LensDesignSummary summary;
 };
+
+/// The ray residuals of problem's merit as optimize_lens builds them, field by field (in the
+/// order of merit.fields), wavelength by wavelength, pupil point by pupil point
+/// (gaussian_quadrature(rings, arms) order); their parameter block is the variables' values, in
+/// order. For checks and for a Ceres problem of one's own. Throws as optimize_lens for bad input;
+/// empty when merit.weight = 0, or when ray aiming cannot find a pupil ray on the start lens.
+std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem);
 
 /// See the header comment.
 LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptions& options = {});

@@ -16,9 +16,13 @@
 //   cost->SetNumResiduals(2);
 //
 // Residual: √w · (x − x_chief, y − y_chief) on the plane z = z_image, w the pupil point's
-// quadrature weight, so that ½Σ|r|² is half the weighted mean square spot radius about the chief
-// ray. The parameter block holds the variables' values, in order; every other surface parameter
-// is frozen at its value in `surfaces`.
+// quadrature weight (times its field's and wavelength's weights in a polychromatic, multi-field
+// merit), so that ½Σ|r|² is half the weighted mean square spot radius about the chief ray. The
+// parameter block holds the variables' values, in order; every other surface parameter is frozen
+// at its value in `surfaces`. The chief ray is traced through `surfaces` too, unless the second
+// constructor gives it surfaces of its own: the same lens at another wavelength (other indices),
+// so that a ray of one colour is measured from the chief ray of the primary colour, as a
+// polychromatic spot about the chief ray is.
 //
 // Undefined (returns false, Ceres rejects the step; never a NaN): the ray or the chief ray misses
 // a surface, is vignetted or totally internally reflected, does not travel towards the image
@@ -29,6 +33,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace snell {
@@ -92,19 +97,39 @@ class TransverseRayResidual {
         z_image_(z_image),
         sqrt_weight_(std::sqrt(weight)) {}
 
+  /// The ray through `surfaces` (index_before before surface 1), the chief ray through
+  /// `chief_surfaces` (chief_index_before): the same lens, with the same variables' slots, at the
+  /// primary wavelength.
+  TransverseRayResidual(std::vector<ConicSurface<double>> surfaces, double index_before,
+                        std::vector<ConicSurface<double>> chief_surfaces,
+                        double chief_index_before, std::vector<LensVariableSlot> variables,
+                        Ray ray, Ray chief, double z_image, double weight)
+      : TransverseRayResidual(std::move(surfaces), index_before, std::move(variables), ray, chief,
+                              z_image, weight) {
+    chief_surfaces_ = std::move(chief_surfaces);
+    chief_index_before_ = chief_index_before;
+  }
+
   template <class S>
   bool operator()(const S* const* parameters, S* residual) const {
-    std::vector<ConicSurface<S>> s;
+    std::vector<ConicSurface<S>> s, sc;
     if (!apply_variables<S>(surfaces_, variables_, parameters[0], s)) return false;
-    const auto point = [&](const Ray& r, Vec3<S>& out) {
+    const bool own_chief = !chief_surfaces_.empty();
+    if (own_chief && !apply_variables<S>(chief_surfaces_, variables_, parameters[0], sc))
+      return false;
+    const auto point = [&](const std::vector<ConicSurface<S>>& through, double index_before,
+                           const Ray& r, Vec3<S>& out) {
       const ConicRay<S> traced = trace_conic_ray<S>(
-          s, index_before_, lift<S>(r.origin), lift<S>(r.direction), z_image_);
+          through, index_before, lift<S>(r.origin), lift<S>(r.direction), z_image_);
       if (traced.fate != RayFate::arrived || !(value_of(traced.direction.z) > 0)) return false;
       out = traced.point;
       return std::isfinite(value_of(out.x)) && std::isfinite(value_of(out.y));
     };
     Vec3<S> p, q;
-    if (!point(ray_, p) || !point(chief_, q)) return false;
+    if (!point(s, index_before_, ray_, p)) return false;
+    if (!(own_chief ? point(sc, chief_index_before_, chief_, q)
+                    : point(s, index_before_, chief_, q)))
+      return false;
     residual[0] = S(sqrt_weight_) * (p.x - q.x);
     residual[1] = S(sqrt_weight_) * (p.y - q.y);
     return true;
@@ -122,6 +147,8 @@ class TransverseRayResidual {
   Ray ray_, chief_;
   double z_image_;
   double sqrt_weight_;
+  std::vector<ConicSurface<double>> chief_surfaces_;  ///< empty: the chief ray through surfaces_
+  double chief_index_before_ = 1;
 };
 
 }  // namespace snell
