@@ -3,3 +3,4 @@
 find_package(Ceres CONFIG REQUIRED)
 snell_add_test(index_fit_test SOURCES index_fit_test.cpp LIBS snell::design Ceres::ceres)
 snell_add_test(lens_design_test SOURCES lens_design_test.cpp LIBS snell::design Ceres::ceres)
+snell_add_test(design_runs_test SOURCES design_runs_test.cpp LIBS snell::design)
