@@ -60,3 +60,15 @@ if(TARGET snell::geometry)
       PASS_REGULAR_EXPRESSION "bit-identical: yes.*agree to ~1e-12.*tolerance 1e-03 mm.*agree to ~1e-12.*tolerance 1e-03 mm")
   endif()
 endif()
+
+# design_bench: time to converge for the lens-design oracles (a)-(d) and the achromat run, one
+# thread (docs/BENCHMARKS.md, "Lens design"). Its --quick run is a CTest smoke test: every case
+# must converge to its criterion (speed is not checked: the machine is shared).
+if(TARGET snell::design)
+  add_executable(design_bench design_bench.cpp)
+  target_link_libraries(design_bench PRIVATE snell::design snell::core snell_warnings)
+  if(SNELL_BUILD_TESTS)
+    add_test(NAME design_bench_quick COMMAND design_bench --quick)
+    set_tests_properties(design_bench_quick PROPERTIES PASS_REGULAR_EXPRESSION "all converged: yes")
+  endif()
+endif()
