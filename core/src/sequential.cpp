@@ -25,22 +25,24 @@ constexpr int kAsphericTermsMax = 7;
 constexpr int kNewtonIterationsMax = 50;
 const double kNewtonGamma = gamma(32);
 
-bool has_aspheric(const SequentialSurface& s) {
-  if (s.aspheric.size() > static_cast<std::size_t>(kAsphericTermsMax))
-    throw InvalidInput("sequential surface: " + std::to_string(s.aspheric.size()) +
+bool has_aspheric(std::span<const double> aspheric) {
+  if (aspheric.size() > static_cast<std::size_t>(kAsphericTermsMax))
+    throw InvalidInput("sequential surface: " + std::to_string(aspheric.size()) +
                        " aspheric coefficients, at most 7 (A4 … A16)");
-  for (double a : s.aspheric)
+  for (double a : aspheric)
     if (a != 0) return true;
   return false;
 }
+bool has_aspheric(const SequentialSurface& s) { return has_aspheric(std::span<const double>(s.aspheric)); }
 
 /// The sag's pieces at ρ = r²: conic part, its ρ-derivative, aspheric part, its ρ-derivative,
 /// √(1 − (1 + k) c² ρ), and Σ (j + 1)|A_2j| ρ^j for the rounding bound.
 struct SagTerms {
   double conic = 0, d_conic = 0, aspheric = 0, d_aspheric = 0, root = 1, aspheric_bound = 0;
 };
-std::optional<SagTerms> sag_terms(const SequentialSurface& s, double rho) {
-  const double c = s.curvature, kk = 1 + s.conic;
+std::optional<SagTerms> sag_terms(double c, double k, std::span<const double> aspheric,
+                                  double rho) {
+  const double kk = 1 + k;
   SagTerms t;
   const double D = 1 - kk * c * c * rho;
   if (!(D > 0)) return std::nullopt;  // also NaN; at D = 0 the slope is infinite
@@ -49,15 +51,18 @@ std::optional<SagTerms> sag_terms(const SequentialSurface& s, double rho) {
   t.d_conic = c / (2 * t.root);  // from c(ρ + (1 + k) s²) = 2s: s' = c / (2 (1 − c (1 + k) s))
   // a(ρ) = ρ² Σ_i A_i ρ^i (A_0 = A4), a'(ρ) = ρ Σ_i (i + 2) A_i ρ^i, by Horner.
   double q = 0, dq = 0, bound = 0;
-  for (std::size_t i = s.aspheric.size(); i-- > 0;) {
-    q = q * rho + s.aspheric[i];
-    dq = dq * rho + static_cast<double>(i + 2) * s.aspheric[i];
-    bound = bound * rho + static_cast<double>(i + 3) * std::fabs(s.aspheric[i]);
+  for (std::size_t i = aspheric.size(); i-- > 0;) {
+    q = q * rho + aspheric[i];
+    dq = dq * rho + static_cast<double>(i + 2) * aspheric[i];
+    bound = bound * rho + static_cast<double>(i + 3) * std::fabs(aspheric[i]);
   }
   t.aspheric = rho * rho * q;
   t.d_aspheric = rho * dq;
   t.aspheric_bound = rho * rho * bound;
   return t;
+}
+std::optional<SagTerms> sag_terms(const SequentialSurface& s, double rho) {
+  return sag_terms(s.curvature, s.conic, s.aspheric, rho);
 }
 
 }  // namespace
@@ -80,9 +85,15 @@ double sag(const SequentialSurface& s, double r) {
 
 std::optional<SurfaceIntersection> intersect_surface(const SequentialSurface& s, const Vec3d& p,
                                                      const Vec3d& d) {
+  return intersect_surface(s.curvature, s.conic, s.aspheric, p, d);
+}
+
+std::optional<SurfaceIntersection> intersect_surface(double curvature, double conic_constant,
+                                                     std::span<const double> aspheric,
+                                                     const Vec3d& p, const Vec3d& d) {
   // The conic in closed form (real_ray.hpp's intersect_conic, shared with the Jet trace).
-  const std::optional<ConicHit<double>> conic = intersect_conic(s.curvature, s.conic, p, d);
-  if (!has_aspheric(s)) {
+  const std::optional<ConicHit<double>> conic = intersect_conic(curvature, conic_constant, p, d);
+  if (!has_aspheric(aspheric)) {
     if (!conic) return std::nullopt;
     SurfaceIntersection h;
     h.t = conic->t;
@@ -91,7 +102,7 @@ std::optional<SurfaceIntersection> intersect_surface(const SequentialSurface& s,
     return h;
   }
   // Newton on f(t) = z(t) − sag(ρ(t)) from the conic's root, or the vertex plane's.
-  const double c = s.curvature;
+  const double c = curvature;
   double t = 0;
   if (conic)
     t = conic->t;
@@ -101,7 +112,7 @@ std::optional<SurfaceIntersection> intersect_surface(const SequentialSurface& s,
     return std::nullopt;
   for (int it = 1; it <= kNewtonIterationsMax; ++it) {
     const double x = p.x + t * d.x, y = p.y + t * d.y, rho = x * x + y * y;
-    const auto st = sag_terms(s, rho);
+    const auto st = sag_terms(c, conic_constant, aspheric, rho);
     if (!st) return std::nullopt;
     const double tdz = t * d.z;
     const double f = p.z + tdz - st->conic - st->aspheric;
@@ -116,7 +127,7 @@ std::optional<SurfaceIntersection> intersect_surface(const SequentialSurface& s,
       SurfaceIntersection h;
       h.t = t;
       h.point = p + t * d;
-      const auto at = sag_terms(s, h.point.x * h.point.x + h.point.y * h.point.y);
+      const auto at = sag_terms(c, conic_constant, aspheric, h.point.x * h.point.x + h.point.y * h.point.y);
       if (!at) return std::nullopt;
       // ∇(z − sag) = (−2x s', −2y s', 1), times −√D so that it stays finite at the conic's rim
       // and equals the conic's (c x, c y, c (1 + k) z − 1) when there are no aspheric terms.

@@ -144,13 +144,26 @@ std::optional<AsphericSag<S>> aspheric_sag(const S& c, const S& k, std::span<con
 template <class S>
 std::optional<ConicHit<S>> intersect_aspheric(const S& c, const S& k, std::span<const S> a,
                                               const Vec3<S>& p, const Vec3<S>& d) {
-  SequentialSurface q;
-  q.curvature = value_of(c), q.conic = value_of(k);
-  q.aspheric.reserve(a.size());
-  for (const S& ai : a) q.aspheric.push_back(value_of(ai));
   const Vec3d pv(value_of(p.x), value_of(p.y), value_of(p.z));
   const Vec3d dv(value_of(d.x), value_of(d.y), value_of(d.z));
-  const std::optional<SurfaceIntersection> root = intersect_surface(q, pv, dv);
+  std::optional<SurfaceIntersection> root;
+  if constexpr (std::is_same_v<S, double>) {
+    root = intersect_surface(c, k, a, pv, dv);
+  } else {
+    // The coefficients' values on the stack (intersect_surface throws for more than 7, as it
+    // would have for the surface).
+    constexpr std::size_t kTermsMax = 7;
+    double values[kTermsMax];
+    const std::size_t n = a.size() < kTermsMax ? a.size() : kTermsMax;
+    for (std::size_t i = 0; i < n; ++i) values[i] = value_of(a[i]);
+    if (a.size() > kTermsMax) {
+      std::vector<double> all;
+      for (const S& ai : a) all.push_back(value_of(ai));
+      root = intersect_surface(value_of(c), value_of(k), all, pv, dv);  // throws
+    } else {
+      root = intersect_surface(value_of(c), value_of(k), std::span<const double>(values, n), pv, dv);
+    }
+  }
   if (!root) return std::nullopt;
   ConicHit<S> h;
   if constexpr (std::is_same_v<S, double>) {

@@ -60,6 +60,13 @@ struct SurfaceIntersection {
 };
 std::optional<SurfaceIntersection> intersect_surface(const SequentialSurface& s, const Vec3d& p,
                                                      const Vec3d& d);
+/// The same, on the surface's shape alone (curvature, conic constant, A4 … A16): what the
+/// SequentialSurface overload calls, and the Jet trace's intersect_aspheric (real_ray.hpp), which
+/// thus needs no SequentialSurface (no allocation) per ray per surface. More than 7 aspheric
+/// coefficients throw snell::InvalidInput, as for the overload.
+std::optional<SurfaceIntersection> intersect_surface(double curvature, double conic,
+                                                     std::span<const double> aspheric,
+                                                     const Vec3d& p, const Vec3d& d);
 std::ostream& operator<<(std::ostream& os, const SurfaceIntersection& h);
 
 struct SequentialLens {
