@@ -513,7 +513,10 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     if (watch_bounds) solver_options.callbacks.push_back(&watch);
     solver_options.max_num_iterations = std::max(1, options.max_num_iterations - s.iterations);
     ceres::Solve(solver_options, &ceres_problem, &summary);
-    s.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // Ceres' iterations: its successful and unsuccessful steps less iteration 0 (the start's
+    // evaluation, which Ceres counts as a successful step), so that a run of max_num_iterations
+    // reports max_num_iterations, as Ceres' own message does.
+    s.iterations += std::max(0, summary.num_successful_steps + summary.num_unsuccessful_steps - 1);
     s.total_time_in_seconds += summary.total_time_in_seconds;
     s.active_set_rounds = round;
     const bool stopped_early = summary.termination_type == ceres::USER_SUCCESS;

@@ -1277,4 +1277,18 @@ TEST(MeritRayResiduals, BadFieldsAndWavelengthsThrowNamingThem) {
   EXPECT_NE(message().find("merit.stop_surface = 3"), std::string::npos) << message();
 }
 
+// The iteration count is Ceres' (its iteration 0, the start's evaluation, is not a step): a run
+// stopped by max_num_iterations = 10 reports 10 iterations, not 11.
+TEST(OptimizeLens, IterationsAreCappedAtMaxNumIterations) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 1000.0, 0, 100, Medium::constant(1.5))};
+  p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic}};
+  p.merit.epd = 20, p.merit.z_image = 100;
+  snell::LensDesignOptions o;
+  o.max_num_iterations = 10;
+  const snell::LensDesign d = snell::optimize_lens(p, o);
+  EXPECT_EQ(d.summary.termination, snell::LensDesignTermination::no_convergence) << d.summary;
+  EXPECT_EQ(d.summary.iterations, 10) << d.summary;
+}
+
 }  // namespace

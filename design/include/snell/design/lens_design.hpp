@@ -171,7 +171,8 @@ std::ostream& operator<<(std::ostream& os, LensDesignTermination t);
 struct LensDesignSummary {
   LensDesignTermination termination = LensDesignTermination::failure;
   std::string message;        ///< why the solver stopped, in words
-  int iterations = 0;         ///< successful and unsuccessful steps, as Ceres counts them
+  int iterations = 0;         ///< Ceres' iterations (successful and unsuccessful steps, not
+                              ///< its iteration 0, the start's evaluation), over every round
   int rays = 0;               ///< pupil rays (residual pairs; 0 when merit.weight = 0)
   int active_set_rounds = 0;  ///< Ceres solves (more than 1 when a bound became active)
   double initial_cost = 0;    ///< ½|r|² at the start, rays and operands (0 when the start
