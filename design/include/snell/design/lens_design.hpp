@@ -173,13 +173,15 @@ struct LensDesignSummary {
   std::string message;        ///< why the solver stopped, in words
   int iterations = 0;         ///< Ceres' iterations (successful and unsuccessful steps, not
                               ///< its iteration 0, the start's evaluation), over every round
-  int rays = 0;               ///< pupil rays (residual pairs; 0 when merit.weight = 0)
+  int rays = 0;               ///< residual pairs: pupil rays × fields × wavelengths of non-zero
+                              ///< weight (0 when merit.weight = 0)
   int active_set_rounds = 0;  ///< Ceres solves (more than 1 when a bound became active)
   double initial_cost = 0;    ///< ½|r|² at the start, rays and operands (0 when the start
                               ///< cannot be traced)
   double final_cost = 0;      ///< ½|r|² at the answer
-  double initial_rms = 0;     ///< weighted RMS spot radius about the chief ray, mm: √(2 ray cost)
-                              ///< / merit.weight (0 when merit.weight = 0)
+  double initial_rms = 0;     ///< weighted RMS spot radius about the chief rays, mm, over every
+                              ///< field and wavelength: √(2 ray cost / Σ w_f w_λ) / merit.weight
+                              ///< (0 when merit.weight = 0)
   double final_rms = 0;
   double total_time_in_seconds = 0;
 
