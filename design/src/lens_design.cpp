@@ -199,10 +199,23 @@ Start start_of(const LensDesignProblem& problem) {
   return st;
 }
 
-// The merit's ray residuals on the start lens (see merit_ray_residuals); false when ray aiming
-// cannot find a pupil ray. *total_weight = Σ field weight × wavelength weight.
-bool ray_residuals(const LensDesignProblem& problem, const Start& st,
-                   std::vector<TransverseRayResidual>& out, double* total_weight) {
+// One field at one wavelength of the merit: its pupil rays (launched on the start lens), their
+// weights (quadrature × field × wavelength × merit.weight²), and the field's chief ray at the
+// primary wavelength, through `chief_surfaces` (empty: the same surfaces, the primary itself).
+struct BeamGroup {
+  std::vector<ConicSurface<double>> surfaces;
+  double n_object = 1;
+  std::vector<ConicSurface<double>> chief_surfaces;
+  double n_chief = 1;
+  TransverseRayResidual::Ray chief;
+  std::vector<TransverseRayResidual::Ray> rays;
+  std::vector<double> weights;
+};
+
+// The merit's beams on the start lens (see merit_ray_residuals); false when ray aiming cannot
+// find a pupil ray. *total_weight = Σ field weight × wavelength weight.
+bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<BeamGroup>& out,
+                 double* total_weight) {
   const TransverseMerit& m = problem.merit;
   out.clear();
   const std::vector<MeritField> fields =
@@ -214,7 +227,7 @@ bool ray_residuals(const LensDesignProblem& problem, const Start& st,
     for (const MeritWavelength& w : wavelengths) total += f.weight * w.weight;
   if (total_weight) *total_weight = total;
   if (m.weight == 0) return true;
-  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  const double ray_weight = m.weight * m.weight;  // the residuals take √ of their weights
   const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
   const BeamOptions beam_options{.stop_surface = m.stop_surface, .aim = m.aim};
   const std::vector<ConicSurface<double>> primary = conic_surfaces(st.lens, m.wavelength_um);
@@ -230,30 +243,74 @@ bool ray_residuals(const LensDesignProblem& problem, const Start& st,
     };
     const std::optional<LaunchedRay> chief_ray = beam(m.wavelength_um).ray(0, 0);
     if (!chief_ray) return false;
-    const TransverseRayResidual::Ray chief{chief_ray->origin, chief_ray->direction};
     for (const MeritWavelength& w : wavelengths) {
       const double weight = fields[i].weight * w.weight;
       if (weight == 0) continue;
       const Beam b = beam(w.wavelength_um);
+      BeamGroup& g = out.emplace_back();
       const bool is_primary = w.wavelength_um == m.wavelength_um;
-      const std::vector<ConicSurface<double>> surfaces =
-          is_primary ? primary : conic_surfaces(st.lens, w.wavelength_um);
-      const double n_object = st.lens.object_medium.index(w.wavelength_um);
+      g.surfaces = is_primary ? primary : conic_surfaces(st.lens, w.wavelength_um);
+      g.n_object = st.lens.object_medium.index(w.wavelength_um);
+      if (!is_primary) g.chief_surfaces = primary, g.n_chief = n_primary;
+      g.chief = {chief_ray->origin, chief_ray->direction};
       for (const PupilPoint& pp : pupil) {
         const std::optional<LaunchedRay> r = b.ray(pp.x, pp.y);
         if (!r) return false;
-        const TransverseRayResidual::Ray ray{r->origin, r->direction};
-        const double ray_w = pp.weight * ray_weight * weight;
-        if (is_primary)
-          out.emplace_back(surfaces, n_object, st.slots, ray, chief, m.z_image, ray_w);
-        else
-          out.emplace_back(surfaces, n_object, primary, n_primary, st.slots, ray, chief, m.z_image,
-                           ray_w);
+        g.rays.push_back({r->origin, r->direction});
+        g.weights.push_back(pp.weight * ray_weight * weight);
       }
     }
   }
   return true;
 }
+
+// All of one beam's ray residuals in one functor: the variables applied to the surfaces once and
+// the chief ray traced once, instead of once per ray. Per ray the same arithmetic, value and
+// derivative, as one TransverseRayResidual (merit_ray_residuals); Ceres sums the block's cost in
+// another order than over per-ray blocks, so a run's path can differ at the rounding level.
+class BeamResidual {
+ public:
+  BeamResidual(BeamGroup group, std::vector<LensVariableSlot> slots, double z_image)
+      : g_(std::move(group)), slots_(std::move(slots)), z_image_(z_image) {
+    for (const double w : g_.weights) sqrt_weights_.push_back(std::sqrt(w));
+  }
+  int num_residuals() const { return 2 * static_cast<int>(g_.rays.size()); }
+
+  template <class S>
+  bool operator()(const S* const* parameters, S* residual) const {
+    std::vector<ConicSurface<S>> s, sc;
+    if (!apply_variables<S>(g_.surfaces, slots_, parameters[0], s)) return false;
+    const bool own_chief = !g_.chief_surfaces.empty();
+    if (own_chief && !apply_variables<S>(g_.chief_surfaces, slots_, parameters[0], sc))
+      return false;
+    Vec3<S> q;
+    if (!point(own_chief ? sc : s, own_chief ? g_.n_chief : g_.n_object, g_.chief, q)) return false;
+    for (std::size_t i = 0; i < g_.rays.size(); ++i) {
+      Vec3<S> p;
+      if (!point(s, g_.n_object, g_.rays[i], p)) return false;
+      residual[2 * i] = S(sqrt_weights_[i]) * (p.x - q.x);
+      residual[2 * i + 1] = S(sqrt_weights_[i]) * (p.y - q.y);
+    }
+    return true;
+  }
+
+ private:
+  template <class S>
+  bool point(const std::vector<ConicSurface<S>>& through, double index_before,
+             const TransverseRayResidual::Ray& r, Vec3<S>& out) const {
+    const auto lift = [](const Vec3d& v) { return Vec3<S>(S(v.x), S(v.y), S(v.z)); };
+    const ConicRay<S> traced =
+        trace_conic_ray<S>(through, index_before, lift(r.origin), lift(r.direction), z_image_);
+    if (traced.fate != RayFate::arrived || !(value_of(traced.direction.z) > 0)) return false;
+    out = traced.point;
+    return std::isfinite(value_of(out.x)) && std::isfinite(value_of(out.y));
+  }
+
+  BeamGroup g_;
+  std::vector<LensVariableSlot> slots_;
+  double z_image_;
+  std::vector<double> sqrt_weights_;
+};
 
 // Stops a Ceres solve once the same free variables have sat on their bounds for kStreak successful
 // steps: projected Levenberg–Marquardt crawls from there (see optimize_lens), and the active-set
@@ -293,8 +350,19 @@ class BoundWatch final : public ceres::IterationCallback {
 
 std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem) {
   validate(problem);
+  const Start st = start_of(problem);
+  std::vector<BeamGroup> beams;
   std::vector<TransverseRayResidual> out;
-  if (!ray_residuals(problem, start_of(problem), out, nullptr)) out.clear();
+  if (!merit_beams(problem, st, beams, nullptr)) return out;
+  for (const BeamGroup& g : beams)
+    for (std::size_t i = 0; i < g.rays.size(); ++i) {
+      if (g.chief_surfaces.empty())
+        out.emplace_back(g.surfaces, g.n_object, st.slots, g.rays[i], g.chief,
+                         problem.merit.z_image, g.weights[i]);
+      else
+        out.emplace_back(g.surfaces, g.n_object, g.chief_surfaces, g.n_chief, st.slots, g.rays[i],
+                         g.chief, problem.merit.z_image, g.weights[i]);
+    }
   return out;
 }
 
@@ -386,9 +454,9 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   const double h = m.epd / 2;
   const std::vector<LensVariable>& variables = problem.variables;
 
-  std::vector<TransverseRayResidual> merit_rays;
+  std::vector<BeamGroup> merit_rays;
   double total_weight = 1;
-  const bool launched = ray_residuals(problem, st, merit_rays, &total_weight);
+  const bool launched = merit_beams(problem, st, merit_rays, &total_weight);
   const std::size_t nv = x.size();
   // One Ceres problem over the variables, with the variables in `fixed` held constant (a
   // SubsetManifold) and the others' bounds given to Ceres.
@@ -398,11 +466,13 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed,
                          bool rays_only = false) {
     if (m.weight > 0)
-      for (const TransverseRayResidual& r : merit_rays) {
-        using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
-        auto* cost = new Cost(new TransverseRayResidual(r));
+      for (const BeamGroup& g : merit_rays) {
+        using Cost = ceres::DynamicAutoDiffCostFunction<BeamResidual, kJetStride>;
+        auto* residual = new BeamResidual(g, slots, m.z_image);
+        const int n = residual->num_residuals();
+        auto* cost = new Cost(residual);
         cost->AddParameterBlock(static_cast<int>(nv));
-        cost->SetNumResiduals(TransverseRayResidual::num_residuals);
+        cost->SetNumResiduals(n);
         target.AddResidualBlock(cost, nullptr, x.data());
       }
     if (!rays_only)
@@ -448,7 +518,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   LensDesign design;
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
-  s.rays = static_cast<int>(merit_rays.size());
+  s.rays = 0;
+  for (const BeamGroup& g : merit_rays) s.rays += static_cast<int>(g.rays.size());
   if (!launched) {
     s.termination = LensDesignTermination::failure;
     s.message = "at the start ray aiming cannot find a pupil ray through the stop";

@@ -163,8 +163,8 @@ TEST(DesignRuns, CementedAchromat) {
   p.merit.wavelengths = {{kD}, {kF}, {kC}};
   p.variables = {{1, LensParameter::thickness}, {2, LensParameter::curvature},
                  {3, LensParameter::curvature}, {4, LensParameter::curvature}};
-  // Weight 1/mm: the EFL settles ~6e-8 mm off; 10/mm holds it to 1e-9 mm but takes 172 iterations
-  // instead of 62 (measured: 0.3 → 40, 1 → 62, 3 → 98, 10 → 172; the same answer to 1e-4 mm in R).
+  // Weight 1/mm: the EFL settles ~6e-8 mm off; 10/mm holds it to 1e-9 mm but takes 171 iterations
+  // instead of 61 (measured: 0.3 → 38, 1 → 61, 3 → 103, 10 → 171; the same answer to 1e-4 mm in R).
   p.operands = {{LensQuantity::efl, f, 1}};
   const std::vector<snell::ChromaticFocus> before = snell::chromatic_focal_shift(p.lens, {kD, kF, kC});
   const snell::LensDesign d = snell::optimize_lens(p, run_options());

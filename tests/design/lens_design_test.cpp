@@ -1205,6 +1205,9 @@ TEST(MeritRayResiduals, TwoWavelengthCostIsTheWeightedPolychromaticSpotAboutTheP
   one.max_num_iterations = 1;
   const snell::LensDesign d = snell::optimize_lens(p, one);
   EXPECT_LE(relative(d.summary.initial_cost, want), 1e-13) << d.summary;
+  // optimize_lens groups a beam's rays into one residual block (one chief-ray trace): the same
+  // residuals as merit_ray_residuals', summed in another order.
+  EXPECT_LE(relative(d.summary.initial_cost, cost), 1e-15) << d.summary;
   EXPECT_LE(relative(d.summary.initial_rms, spot.rms_chief), 1e-13) << d.summary;
   EXPECT_EQ(d.summary.rays, 48);
 }
