@@ -1294,4 +1294,33 @@ TEST(OptimizeLens, IterationsAreCappedAtMaxNumIterations) {
   EXPECT_EQ(d.summary.iterations, 10) << d.summary;
 }
 
+// A run over two weighted fields (0° and 4°, weights 1 and 0.5) and two wavelengths: its final RMS
+// is the weighted RMS over every field and wavelength, √(Σ w_f w_λ rms_fλ² / Σ w_f w_λ), each
+// field's polychromatic rms from core's spot() about that field's d chief ray.
+TEST(MeritRayResiduals, MultiFieldRunReportsTheWeightedRms) {
+  const double d_line = 0.5875618, c_line = 0.6562725;
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 5, snell::material("N-BK7")),
+                     surface(-1 / 300.0, 0, 95, Medium())};
+  p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
+  p.merit.epd = 12, p.merit.z_image = 100;
+  p.merit.fields = {{snell::Field::angle(0), 1}, {snell::Field::angle(4), 0.5}};
+  p.merit.wavelengths = {{d_line, 1}, {c_line, 0.25}};
+  const snell::LensDesign d = snell::optimize_lens(p);
+  std::cout << "two fields, two wavelengths: " << d.summary << '\n';
+  ASSERT_EQ(d.summary.termination, snell::LensDesignTermination::convergence) << d.summary;
+  EXPECT_EQ(d.summary.rays, 4 * 24);
+  double sum = 0, total = 0;
+  for (const snell::MeritField& f : p.merit.fields) {
+    const std::vector<snell::Beam> beams = {
+        snell::Beam(d.lens, d_line, f.field, 12, {.weight = 1}),
+        snell::Beam(d.lens, c_line, f.field, 12, {.weight = 0.25})};
+    const snell::SpotFigures spot = snell::spot(d.lens, beams, snell::gaussian_quadrature(4, 6), 100);
+    sum += f.weight * 1.25 * spot.rms_chief * spot.rms_chief;
+    total += f.weight * 1.25;
+  }
+  EXPECT_LE(relative(d.summary.final_rms, std::sqrt(sum / total)), 1e-12) << d.summary;
+  EXPECT_LT(d.summary.final_rms, d.summary.initial_rms);
+}
+
 }  // namespace
