@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -141,7 +142,175 @@ void validate(const LensDesignProblem& problem) {
   if (m.rings < 1 || m.arms < 1)
     bad("merit.rings = " + std::to_string(m.rings) + ", merit.arms = " + std::to_string(m.arms) +
         ": both must be at least 1");
+  if (!(m.wavelength_um > 0) || !std::isfinite(m.wavelength_um))
+    bad("merit.wavelength_um = " + number(m.wavelength_um) + " is not positive and finite");
+  if (m.stop_surface < 1 || m.stop_surface > surfaces)
+    bad("merit.stop_surface = " + std::to_string(m.stop_surface) + " is not a surface of the lens (1.." +
+        std::to_string(surfaces) + ")");
+  if (!m.fields.empty() && m.field_deg != 0)
+    bad("merit.field_deg = " + number(m.field_deg) +
+        " beside merit.fields: give the field once (field_deg only for the one-field default)");
+  double field_total = m.fields.empty() ? 1 : 0, wavelength_total = m.wavelengths.empty() ? 1 : 0;
+  for (std::size_t i = 0; i < m.fields.size(); ++i) {
+    const MeritField& f = m.fields[i];
+    const std::string name = "merit.fields[" + std::to_string(i) + "]";
+    if (!(f.weight >= 0) || !std::isfinite(f.weight))
+      bad(name + ".weight = " + number(f.weight) + " is not a finite number ≥ 0");
+    if (!std::isfinite(f.field.value)) bad(name + ".field.value = " + number(f.field.value) + " is not finite");
+    if (f.field.kind == Field::Kind::angle && !(std::fabs(f.field.value) < 90))
+      bad(name + ": field angle " + number(f.field.value) + "° is not in (-90, 90)");
+    if (f.field.kind == Field::Kind::object_height && std::isinf(lens.object_distance))
+      bad(name + ": an object height " + number(f.field.value) +
+          " mm, but the object is at infinity (lens.object_distance): use a field angle");
+    field_total += f.weight;
+  }
+  for (std::size_t i = 0; i < m.wavelengths.size(); ++i) {
+    const MeritWavelength& w = m.wavelengths[i];
+    const std::string name = "merit.wavelengths[" + std::to_string(i) + "]";
+    if (!(w.wavelength_um > 0) || !std::isfinite(w.wavelength_um))
+      bad(name + ".wavelength_um = " + number(w.wavelength_um) + " is not positive and finite");
+    if (!(w.weight >= 0) || !std::isfinite(w.weight))
+      bad(name + ".weight = " + number(w.weight) + " is not a finite number ≥ 0");
+    wavelength_total += w.weight;
+  }
+  if (m.weight > 0 && field_total == 0)
+    bad("no fields: every merit.fields[i].weight is 0 (merit.weight = 0 turns the rays off)");
+  if (m.weight > 0 && wavelength_total == 0)
+    bad("no wavelengths: every merit.wavelengths[i].weight is 0 (merit.weight = 0 turns the rays "
+        "off)");
 }
+
+// The start lens with the aspheric coefficients that are variables padded into existence, the
+// variables' slots and their start values.
+struct Start {
+  SequentialLens lens;
+  std::vector<LensVariableSlot> slots;
+  std::vector<double> x;
+};
+Start start_of(const LensDesignProblem& problem) {
+  Start st;
+  st.lens = problem.lens;
+  for (const LensVariable& v : problem.variables) {
+    double& value = slot(st.lens.surfaces[v.surface - 1], v);
+    st.slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
+                        v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
+    st.x.push_back(value);
+  }
+  return st;
+}
+
+// One field at one wavelength of the merit: its pupil rays (launched on the start lens), their
+// weights (quadrature × field × wavelength × merit.weight²), and the field's chief ray at the
+// primary wavelength, through `chief_surfaces` (empty: the same surfaces, the primary itself).
+struct BeamGroup {
+  std::vector<ConicSurface<double>> surfaces;
+  double n_object = 1;
+  std::vector<ConicSurface<double>> chief_surfaces;
+  double n_chief = 1;
+  TransverseRayResidual::Ray chief;
+  std::vector<TransverseRayResidual::Ray> rays;
+  std::vector<double> weights;
+};
+
+// The merit's beams on the start lens (see merit_ray_residuals); false when ray aiming cannot
+// find a pupil ray. *total_weight = Σ field weight × wavelength weight.
+bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<BeamGroup>& out,
+                 double* total_weight) {
+  const TransverseMerit& m = problem.merit;
+  out.clear();
+  const std::vector<MeritField> fields =
+      m.fields.empty() ? std::vector<MeritField>{{Field::angle(m.field_deg), 1}} : m.fields;
+  const std::vector<MeritWavelength> wavelengths =
+      m.wavelengths.empty() ? std::vector<MeritWavelength>{{m.wavelength_um, 1}} : m.wavelengths;
+  double total = 0;
+  for (const MeritField& f : fields)
+    for (const MeritWavelength& w : wavelengths) total += f.weight * w.weight;
+  if (total_weight) *total_weight = total;
+  if (m.weight == 0) return true;
+  const double ray_weight = m.weight * m.weight;  // the residuals take √ of their weights
+  const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
+  const BeamOptions beam_options{.stop_surface = m.stop_surface, .aim = m.aim};
+  const std::vector<ConicSurface<double>> primary = conic_surfaces(st.lens, m.wavelength_um);
+  const double n_primary = st.lens.object_medium.index(m.wavelength_um);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const auto beam = [&](double wavelength) {
+      try {
+        return Beam(st.lens, wavelength, fields[i].field, m.epd, beam_options);
+      } catch (const InvalidInput& e) {
+        throw InvalidInput("optimize_lens: merit.fields[" + std::to_string(i) + "] at " +
+                           number(wavelength) + " µm: " + e.what());
+      }
+    };
+    const std::optional<LaunchedRay> chief_ray = beam(m.wavelength_um).ray(0, 0);
+    if (!chief_ray) return false;
+    for (const MeritWavelength& w : wavelengths) {
+      const double weight = fields[i].weight * w.weight;
+      if (weight == 0) continue;
+      const Beam b = beam(w.wavelength_um);
+      BeamGroup& g = out.emplace_back();
+      const bool is_primary = w.wavelength_um == m.wavelength_um;
+      g.surfaces = is_primary ? primary : conic_surfaces(st.lens, w.wavelength_um);
+      g.n_object = st.lens.object_medium.index(w.wavelength_um);
+      if (!is_primary) g.chief_surfaces = primary, g.n_chief = n_primary;
+      g.chief = {chief_ray->origin, chief_ray->direction};
+      for (const PupilPoint& pp : pupil) {
+        const std::optional<LaunchedRay> r = b.ray(pp.x, pp.y);
+        if (!r) return false;
+        g.rays.push_back({r->origin, r->direction});
+        g.weights.push_back(pp.weight * ray_weight * weight);
+      }
+    }
+  }
+  return true;
+}
+
+// All of one beam's ray residuals in one functor: the variables applied to the surfaces once and
+// the chief ray traced once, instead of once per ray. Per ray the same arithmetic, value and
+// derivative, as one TransverseRayResidual (merit_ray_residuals); Ceres sums the block's cost in
+// another order than over per-ray blocks, so a run's path can differ at the rounding level.
+class BeamResidual {
+ public:
+  BeamResidual(BeamGroup group, std::vector<LensVariableSlot> slots, double z_image)
+      : g_(std::move(group)), slots_(std::move(slots)), z_image_(z_image) {
+    for (const double w : g_.weights) sqrt_weights_.push_back(std::sqrt(w));
+  }
+  int num_residuals() const { return 2 * static_cast<int>(g_.rays.size()); }
+
+  template <class S>
+  bool operator()(const S* const* parameters, S* residual) const {
+    std::vector<ConicSurface<S>> s, sc;
+    if (!apply_variables<S>(g_.surfaces, slots_, parameters[0], s)) return false;
+    const bool own_chief = !g_.chief_surfaces.empty();
+    if (own_chief && !apply_variables<S>(g_.chief_surfaces, slots_, parameters[0], sc))
+      return false;
+    Vec3<S> q;
+    if (!point(own_chief ? sc : s, own_chief ? g_.n_chief : g_.n_object, g_.chief, q)) return false;
+    for (std::size_t i = 0; i < g_.rays.size(); ++i) {
+      Vec3<S> p;
+      if (!point(s, g_.n_object, g_.rays[i], p)) return false;
+      residual[2 * i] = S(sqrt_weights_[i]) * (p.x - q.x);
+      residual[2 * i + 1] = S(sqrt_weights_[i]) * (p.y - q.y);
+    }
+    return true;
+  }
+
+ private:
+  template <class S>
+  bool point(const std::vector<ConicSurface<S>>& through, double index_before,
+             const TransverseRayResidual::Ray& r, Vec3<S>& out) const {
+    const auto lift = [](const Vec3d& v) { return Vec3<S>(S(v.x), S(v.y), S(v.z)); };
+    const ConicRay<S> traced =
+        trace_conic_ray<S>(through, index_before, lift(r.origin), lift(r.direction), z_image_);
+    if (traced.fate != RayFate::arrived || !(value_of(traced.direction.z) > 0)) return false;
+    out = traced.point;
+    return std::isfinite(value_of(out.x)) && std::isfinite(value_of(out.y));
+  }
+
+  BeamGroup g_;
+  std::vector<LensVariableSlot> slots_;
+  double z_image_;
+  std::vector<double> sqrt_weights_;
+};
 
 // Stops a Ceres solve once the same free variables have sat on their bounds for kStreak successful
 // steps: projected Levenberg–Marquardt crawls from there (see optimize_lens), and the active-set
@@ -178,6 +347,24 @@ class BoundWatch final : public ceres::IterationCallback {
 };
 
 }  // namespace
+
+std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem) {
+  validate(problem);
+  const Start st = start_of(problem);
+  std::vector<BeamGroup> beams;
+  std::vector<TransverseRayResidual> out;
+  if (!merit_beams(problem, st, beams, nullptr)) return out;
+  for (const BeamGroup& g : beams)
+    for (std::size_t i = 0; i < g.rays.size(); ++i) {
+      if (g.chief_surfaces.empty())
+        out.emplace_back(g.surfaces, g.n_object, st.slots, g.rays[i], g.chief,
+                         problem.merit.z_image, g.weights[i]);
+      else
+        out.emplace_back(g.surfaces, g.n_object, g.chief_surfaces, g.n_chief, st.slots, g.rays[i],
+                         g.chief, problem.merit.z_image, g.weights[i]);
+    }
+  return out;
+}
 
 std::ostream& operator<<(std::ostream& os, LensParameter p) {
   switch (p) {
@@ -258,39 +445,34 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   if (!options.IsValid(&error)) throw InvalidInput("optimize_lens: " + error);
 
   const TransverseMerit& m = problem.merit;
-  // The start, with the aspheric coefficients that are variables padded into existence.
-  SequentialLens start_lens = problem.lens;
-  std::vector<LensVariableSlot> slots;
-  std::vector<double> x;
-  for (const LensVariable& v : problem.variables) {
-    double& value = slot(start_lens.surfaces[v.surface - 1], v);
-    slots.push_back({static_cast<std::size_t>(v.surface - 1), v.parameter,
-                     v.parameter == LensParameter::aspheric ? aspheric_term(v.order) : 0});
-    x.push_back(value);
-  }
+  Start st = start_of(problem);
+  const SequentialLens& start_lens = st.lens;
+  const std::vector<LensVariableSlot>& slots = st.slots;
+  std::vector<double>& x = st.x;
   const std::vector<ConicSurface<double>> surfaces = conic_surfaces(start_lens, m.wavelength_um);
   const double n_object = problem.lens.object_medium.index(m.wavelength_um);
-  const double a = m.field_deg * std::numbers::pi / 180;
-  const Vec3d direction{0, std::sin(a), std::cos(a)};
-  const TransverseRayResidual::Ray chief{{0, 0, 0}, direction};
   const double h = m.epd / 2;
   const std::vector<LensVariable>& variables = problem.variables;
 
-  const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
+  std::vector<BeamGroup> merit_rays;
+  double total_weight = 1;
+  const bool launched = merit_beams(problem, st, merit_rays, &total_weight);
   const std::size_t nv = x.size();
   // One Ceres problem over the variables, with the variables in `fixed` held constant (a
   // SubsetManifold) and the others' bounds given to Ceres.
-  const double ray_weight = m.weight * m.weight;  // TransverseRayResidual takes √ of its weight
+  // The ray cost is weight² × ½ Σ w_f w_λ (mean square spot radius), so the RMS spot over every
+  // field and wavelength (weighted as spot() weights its rays) is √(2 cost / (weight² Σ w_f w_λ)).
+  const double ray_weight = m.weight * m.weight * total_weight;
   const auto build = [&](ceres::Problem& target, const std::vector<bool>& fixed,
                          bool rays_only = false) {
     if (m.weight > 0)
-      for (const PupilPoint& pp : pupil) {
-        using Cost = ceres::DynamicAutoDiffCostFunction<TransverseRayResidual, kJetStride>;
-        auto* cost = new Cost(new TransverseRayResidual(surfaces, n_object, slots,
-                                                        {{pp.x * h, pp.y * h, 0}, direction},
-                                                        chief, m.z_image, pp.weight * ray_weight));
+      for (const BeamGroup& g : merit_rays) {
+        using Cost = ceres::DynamicAutoDiffCostFunction<BeamResidual, kJetStride>;
+        auto* residual = new BeamResidual(g, slots, m.z_image);
+        const int n = residual->num_residuals();
+        auto* cost = new Cost(residual);
         cost->AddParameterBlock(static_cast<int>(nv));
-        cost->SetNumResiduals(TransverseRayResidual::num_residuals);
+        cost->SetNumResiduals(n);
         target.AddResidualBlock(cost, nullptr, x.data());
       }
     if (!rays_only)
@@ -336,7 +518,14 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   LensDesign design;
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
-  s.rays = m.weight > 0 ? static_cast<int>(pupil.size()) : 0;
+  s.rays = 0;
+  for (const BeamGroup& g : merit_rays) s.rays += static_cast<int>(g.rays.size());
+  if (!launched) {
+    s.termination = LensDesignTermination::failure;
+    s.message = "at the start ray aiming cannot find a pupil ray through the stop";
+    s.rays = 0;
+    return design;
+  }
   // The ray part of the cost at x, as an RMS spot radius (0 without rays).
   const auto ray_rms = [&]() {
     if (m.weight == 0) return 0.0;
@@ -395,7 +584,10 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     if (watch_bounds) solver_options.callbacks.push_back(&watch);
     solver_options.max_num_iterations = std::max(1, options.max_num_iterations - s.iterations);
     ceres::Solve(solver_options, &ceres_problem, &summary);
-    s.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // Ceres' iterations: its successful and unsuccessful steps less iteration 0 (the start's
+    // evaluation, which Ceres counts as a successful step), so that a run of max_num_iterations
+    // reports max_num_iterations, as Ceres' own message does.
+    s.iterations += std::max(0, summary.num_successful_steps + summary.num_unsuccessful_steps - 1);
     s.total_time_in_seconds += summary.total_time_in_seconds;
     s.active_set_rounds = round;
     const bool stopped_early = summary.termination_type == ceres::USER_SUCCESS;
@@ -435,7 +627,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     s.message = "stopped on an active bound with the iteration or active-set budget spent";
   }
   s.final_cost = summary.final_cost;
-  // The quadrature weights sum to 1, so 2·(ray cost)/weight² is the weighted mean square radius.
+  // The quadrature weights sum to 1, so 2·(ray cost)/(weight² Σ w_f w_λ) is the weighted mean
+  // square radius.
   s.final_rms = ray_rms();
   return design;
 }
