@@ -14,6 +14,8 @@ option(SNELL_BUILD_APPS "Build the snell command" ON)
 option(SNELL_BUILD_GEOMETRY "Build snell::geometry (OpenMesh, CGAL)" ON)
 option(SNELL_BUILD_DESIGN "Build snell::design (Ceres)" ON)
 option(SNELL_BUILD_VIZ "Build snell::viz (VTK; needs SNELL_BUILD_GEOMETRY)" ON)
+# libFuzzer targets (fuzz/, scripts/fuzz.sh): clang only; instruments the whole build.
+option(SNELL_BUILD_FUZZ "Build snell's libFuzzer targets (clang; ASan + UBSan)" OFF)
 if(SNELL_BUILD_VIZ AND NOT SNELL_BUILD_GEOMETRY)
   message(FATAL_ERROR
     "SNELL_BUILD_VIZ=ON needs SNELL_BUILD_GEOMETRY=ON: snell::viz tessellates analytic solids "
@@ -23,6 +25,18 @@ endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(SNELL_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SNELL_BUILD_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+      "configure with -DCMAKE_CXX_COMPILER=clang++ (Debian: clang libclang-rt-14-dev), or see scripts/fuzz.sh.")
+  endif()
+  # Every snell library is instrumented for coverage and checked by ASan and UBSan; the fuzz
+  # targets add the libFuzzer driver (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -50,6 +64,9 @@ if(SNELL_BUILD_TESTS)
 endif()
 if(SNELL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SNELL_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- package -----------------------------------------------------------------------------------

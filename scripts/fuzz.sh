@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# scripts/fuzz.sh [SECONDS [TARGET...]]: builds snell's libFuzzer targets with clang (build-fuzz,
+# or $SNELL_FUZZ_BUILD) and runs each for SECONDS (default 30) from its seed corpus
+# fuzz/corpus/<target>. New inputs go to <build>/corpus/<target>, never into the committed seeds.
+# A crash, a hang (-timeout), an escaping exception other than snell::InvalidInput or a huge
+# allocation stops the target; the reproducer is left in <build>/artifacts/ and the script fails.
+# Needs Debian's clang and libclang-rt-14-dev. docs/RELIABILITY.md describes the targets.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-30}
+shift || true
+build=${SNELL_FUZZ_BUILD:-build-fuzz}
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene fuzz_snell_lens fuzz_lens_json fuzz_zmx fuzz_mesh_ply
+                                     fuzz_mesh_obj fuzz_mesh_stl fuzz_mesh_off fuzz_jsonl)
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSNELL_BUILD_FUZZ=ON \
+  -DSNELL_BUILD_DESIGN=OFF -DSNELL_BUILD_VIZ=OFF -DSNELL_BUILD_APPS=OFF \
+  -DSNELL_BUILD_TESTS=OFF -DSNELL_BUILD_BENCHMARKS=OFF
+cmake --build "$build" -j "${SNELL_JOBS:-2}" --target "${targets[@]}"
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+mkdir -p "$build/artifacts"
+failed=()
+for t in "${targets[@]}"; do
+  mkdir -p "$build/corpus/$t"
+  echo "fuzz.sh: $t for ${seconds}s"
+  if ! "$build/fuzz/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+       -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" \
+       "$build/corpus/$t" "fuzz/corpus/$t" > "$build/$t.log" 2>&1; then
+    failed+=("$t")
+    tail -40 "$build/$t.log"
+  fi
+  grep -E '^stat::number_of_executed_units|^Done [0-9]+ runs' "$build/$t.log" | tail -2 || true
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: findings in ${failed[*]} (reproducers in $build/artifacts/)" >&2
+  exit 1
+fi
+echo "fuzz.sh: ${#targets[@]} targets, ${seconds}s each, no findings"
