@@ -318,6 +318,14 @@ TEST_F(MeshIo, FaceIndexOutOfRange) {
                  "face 1 refers to vertex 8 (OBJ index 9) but there are 3 vertices");
 }
 
+// Found by fuzz_mesh_off: OpenMesh read "-1" as a vertex count of 4294967295 and hung.
+TEST_F(MeshIo, OffFaceWithANegativeOrTooLargeVertexCount) {
+  const std::string neg = write("negative_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-1 0 1 2\n");
+  expect_message(read_error(neg), neg, "line 6: face 0: expected a vertex count and that many vertex indices");
+  const std::string big = write("big_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n");
+  expect_message(read_error(big), big, "line 6: face 0: expected a vertex count and that many vertex indices");
+}
+
 TEST_F(MeshIo, NonFiniteCoordinate) {
   const std::string obj = write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 1\nf 1 2 3\n");
   expect_message(read_error(obj), obj, "vertex 3 has a non-finite coordinate");

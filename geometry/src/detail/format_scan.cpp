@@ -527,6 +527,14 @@ ScanResult scan_off(std::string_view data) {
       fail("truncated: the file ends after " + std::to_string(i) + " of " + std::to_string(nf) +
            " faces");
     }
+    // OpenMesh reads a face's vertex count as unsigned ("-1" becomes 4294967295) and then reads
+    // that many indices, for ever once the stream has failed (found by fuzz_mesh_off): the count
+    // must be a non-negative integer with that many indices after it on its line.
+    std::uint64_t corners = 0;
+    if (tok.empty() || !parse_uint(tok[0], corners) || corners >= tok.size()) {
+      fail(at_line(lines.number()) + "face " + std::to_string(i) +
+           ": expected a vertex count and that many vertex indices");
+    }
   }
   return r;
 }
