@@ -326,6 +326,14 @@ TEST_F(MeshIo, OffFaceWithANegativeOrTooLargeVertexCount) {
   expect_message(read_error(big), big, "line 6: face 0: expected a vertex count and that many vertex indices");
 }
 
+// Found by fuzz_mesh_ply: OpenMesh read a version that is not a number and hung.
+TEST_F(MeshIo, PlyVersionOtherThanOneZero) {
+  const std::string ply = write("bad_version.ply",
+                                "ply\nformat ascii )1.0\nelement vertex 3\nproperty float x\n"
+                                "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+  expect_message(read_error(ply), ply, "line 2: expected PLY version 1.0 after the format, got ')1.0'");
+}
+
 TEST_F(MeshIo, NonFiniteCoordinate) {
   const std::string obj = write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 1\nf 1 2 3\n");
   expect_message(read_error(obj), obj, "vertex 3 has a non-finite coordinate");

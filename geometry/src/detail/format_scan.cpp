@@ -262,6 +262,12 @@ ScanResult scan_ply(std::string_view data) {
       else if (tok[1] == "binary_little_endian") format = PlyFormat::BinaryLittle;
       else if (tok[1] == "binary_big_endian") format = PlyFormat::BinaryBig;
       else fail(at_line(lines.number()) + "unknown PLY format " + quoted(tok[1]));
+      // OpenMesh reads the version as a number and, when it is not one, loops forever on the
+      // failed stream (found by fuzz_mesh_ply): 1.0 is the only PLY version there is.
+      if (tok.size() != 3 || tok[2] != "1.0") {
+        fail(at_line(lines.number()) + "expected PLY version 1.0 after the format, got " +
+             (tok.size() < 3 ? std::string("nothing") : quoted(tok[2])));
+      }
       have_format = true;
     } else if (tok[0] == "element") {
       PlyElement e;
