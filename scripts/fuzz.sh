@@ -22,6 +22,8 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]
 cmake --build "$build" -j "${SNELL_JOBS:-2}" --target "${targets[@]}"
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# The same third-party leak suppressions as the sanitizer run (OpenMesh, see the file).
+export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitize.supp:print_suppressions=0"
 mkdir -p "$build/artifacts"
 failed=()
 for t in "${targets[@]}"; do
