@@ -71,7 +71,8 @@ LensFile read_neutral_lens(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (found by fuzz_lens_json).
     fail(path, std::string("not valid JSON: ") + e.what());
   }
   LensFile file;

@@ -51,6 +51,10 @@ TEST(NeutralLens, BadFilesNameTheFileAndField) {
   EXPECT_NE(message(bad).find("surfaces[0] (surface 1).medium_after \"UNOBTAINIUM\""), std::string::npos);
   std::ofstream(bad) << "{not json";
   EXPECT_NE(message(bad).find("not valid JSON"), std::string::npos);
+  // A number too large for a double: nlohmann throws out_of_range, not parse_error (found by
+  // fuzz_lens_json; it escaped as a non-InvalidInput exception).
+  std::ofstream(bad) << "  6381e5456";
+  EXPECT_NE(message(bad).find("not valid JSON"), std::string::npos) << message(bad);
   // A misspelt surface key is an error, not ignored.
   std::ofstream(bad) << R"({"units": "mm", "object": {"at_infinity": true}, "wavelength_nm": 587.56,
     "aperture": {"type": "entrance_pupil_diameter", "value_mm": 10}, "fields": {"y_deg": [0]},
