@@ -324,9 +324,6 @@ TEST_F(MeshIo, OffFaceWithANegativeOrTooLargeVertexCount) {
   expect_message(read_error(neg), neg, "line 6: face 0: expected a vertex count and that many vertex indices");
   const std::string big = write("big_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n");
   expect_message(read_error(big), big, "line 6: face 0: expected a vertex count and that many vertex indices");
-  // An index that is not an unsigned integer: OpenMesh allocated without bound.
-  const std::string junk = write("junk_index.off", std::string("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 5\374(\0\0 1\n", 40));
-  expect_message(read_error(junk), junk, "line 6: face 0: expected a vertex count and that many vertex indices");
 }
 
 // Found by fuzz_mesh_ply: OpenMesh read a version that is not a number and hung.

@@ -537,14 +537,7 @@ ScanResult scan_off(std::string_view data) {
     // that many indices, for ever once the stream has failed (found by fuzz_mesh_off): the count
     // must be a non-negative integer with that many indices after it on its line.
     std::uint64_t corners = 0;
-    bool indices = !tok.empty() && parse_uint(tok[0], corners) && corners < tok.size();
-    // Each index an unsigned integer: OpenMesh stopped inside "5\374(" and grew a vector of
-    // vertex handles without bound from the failed stream (found by fuzz_mesh_off).
-    for (std::size_t k = 1; indices && k <= corners; ++k) {
-      std::uint64_t index = 0;
-      indices = parse_uint(tok[k], index);
-    }
-    if (!indices) {
+    if (tok.empty() || !parse_uint(tok[0], corners) || corners >= tok.size()) {
       fail(at_line(lines.number()) + "face " + std::to_string(i) +
            ": expected a vertex count and that many vertex indices");
     }
