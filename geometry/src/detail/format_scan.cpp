@@ -262,6 +262,12 @@ ScanResult scan_ply(std::string_view data) {
       else if (tok[1] == "binary_little_endian") format = PlyFormat::BinaryLittle;
       else if (tok[1] == "binary_big_endian") format = PlyFormat::BinaryBig;
       else fail(at_line(lines.number()) + "unknown PLY format " + quoted(tok[1]));
+      // OpenMesh reads the version as a number and, when it is not one, loops forever on the
+      // failed stream (found by fuzz_mesh_ply): 1.0 is the only PLY version there is.
+      if (tok.size() != 3 || tok[2] != "1.0") {
+        fail(at_line(lines.number()) + "expected PLY version 1.0 after the format, got " +
+             (tok.size() < 3 ? std::string("nothing") : quoted(tok[2])));
+      }
       have_format = true;
     } else if (tok[0] == "element") {
       PlyElement e;
@@ -526,6 +532,14 @@ ScanResult scan_off(std::string_view data) {
     if (!next_data_line(tok)) {
       fail("truncated: the file ends after " + std::to_string(i) + " of " + std::to_string(nf) +
            " faces");
+    }
+    // OpenMesh reads a face's vertex count as unsigned ("-1" becomes 4294967295) and then reads
+    // that many indices, for ever once the stream has failed (found by fuzz_mesh_off): the count
+    // must be a non-negative integer with that many indices after it on its line.
+    std::uint64_t corners = 0;
+    if (tok.empty() || !parse_uint(tok[0], corners) || corners >= tok.size()) {
+      fail(at_line(lines.number()) + "face " + std::to_string(i) +
+           ": expected a vertex count and that many vertex indices");
     }
   }
   return r;
