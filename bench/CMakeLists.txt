@@ -60,3 +60,46 @@ if(TARGET snell::geometry)
       PASS_REGULAR_EXPRESSION "bit-identical: yes.*agree to ~1e-12.*tolerance 1e-03 mm.*agree to ~1e-12.*tolerance 1e-03 mm")
   endif()
 endif()
+
+# The speed-accuracy atlas (issue 7, bench/atlas/atlas.hpp): a static library of sections, run by
+# `snell bench atlas [--quick] [--out DIR]` — linked into the snell command here (the apps are
+# configured before bench/), which then defines SNELL_CLI_HAVE_ATLAS=1. Needs the charts of
+# snell::viz and the reference oracle of ../shared/data.
+if(TARGET snell::viz)
+  find_package(nlohmann_json 3 REQUIRED)
+  if(NOT DEFINED SNELL_SHARED_DATA)
+    set(SNELL_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
+  endif()
+  add_library(snell_atlas STATIC atlas/atlas_main.cpp atlas/atlas_refraction.cpp)
+  target_include_directories(snell_atlas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/atlas
+                                         PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(snell_atlas PUBLIC snell::core PRIVATE snell::viz nlohmann_json::nlohmann_json snell_warnings)
+  target_compile_definitions(snell_atlas PRIVATE SNELL_SHARED_DATA="${SNELL_SHARED_DATA}")
+  if(TARGET snell)
+    target_link_libraries(snell PRIVATE snell_atlas)
+    target_compile_definitions(snell PRIVATE SNELL_CLI_HAVE_ATLAS=1)
+  endif()
+  # CTest: the quick run writes every file and the certified kernel passes its own checks (0 TIR
+  # misclassifications, T within the documented 2^-53; the atlas exits 1 otherwise). PNGs are
+  # expected when an X server is reachable (ctest under xvfb-run -a).
+  if(TARGET snell AND SNELL_BUILD_TESTS)
+    set(atlas_out ${CMAKE_CURRENT_BINARY_DIR}/atlas-quick)
+    set(atlas_files)
+    foreach(f ATLAS.md atlas/refraction.md atlas/refraction_kernels.csv atlas/refraction_failures.csv
+              atlas/refraction_throughput_error.csv atlas/refraction_near_critical.csv
+              atlas/refraction_distance_bins.csv)
+      list(APPEND atlas_files ${atlas_out}/${f})
+    endforeach()
+    add_test(NAME snell_bench_atlas_quick
+      COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=bench -DARG=atlas
+              "-DOPTION=--quick;--out;${atlas_out}"
+              -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/atlas-quick.out.txt -DEXPECT_RC=0
+              "-DSTDOUT_REGEX=check ok: certified scalar: 0 TIR misclassifications, largest T error [0-9.e+-]+ x 2\\^-53 \\(bound 1\\).*check ok: certified batch: 0 TIR misclassifications.*check ok: certified batch bit-identical.*atlas: [0-9.]+ s, all checks passed"
+              "-DEXPECT_FILES=${atlas_files}"
+              "-DEXPECT_FILES_WITH_DISPLAY=${atlas_out}/atlas/refraction_throughput_error.png;${atlas_out}/atlas/refraction_near_critical.png"
+              -P ${PROJECT_SOURCE_DIR}/tests/apps/run_snell.cmake)
+    set_tests_properties(snell_bench_atlas_quick PROPERTIES TIMEOUT 120)
+  endif()
+else()
+  message(STATUS "the atlas (snell bench atlas) skipped: needs snell::viz")
+endif()

@@ -16,6 +16,7 @@ add_executable(snell
   cmd_intersect.cpp
   cmd_lens.cpp
   cmd_materials.cpp
+  cmd_bench.cpp       # bench atlas (bench/atlas, linked in by bench/CMakeLists.txt)
   cmd_scene.cpp)      # trace, view, demo
 target_compile_definitions(snell PRIVATE SNELL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(snell PRIVATE snell_cli_jsonl snell::core nlohmann_json::nlohmann_json snell_warnings)

@@ -29,5 +29,6 @@ int trace_main(Args args);
 int view_main(Args args);
 int intersect_main(Args args);
 int lens_main(Args args);
+int bench_main(Args args);
 
 }  // namespace snell::cli

@@ -20,6 +20,7 @@ constexpr Command commands[] = {
     {"demo", "trace the built-in scenes into ./snell-out/ (PNG pictures, VTM/VTP for ParaView)", demo_main},
     {"trace", "trace a scene file (or a built-in scene): summary, PNG, VTP, VTM", trace_main},
     {"view", "trace a scene and show it in an interactive window", view_main},
+    {"bench", "measurements of snell itself: 'snell bench atlas' writes the speed-accuracy atlas", bench_main},
     {"materials", "print critical and Brewster angles and a fan of rays for water, glass, diamond", materials_main},
 };
 
