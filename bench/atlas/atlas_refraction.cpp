@@ -167,8 +167,8 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
                                [&](const std::string& k) { return !by_class.count(k); }),
                 classes.end());
 
-  const int runs = ctx.quick ? 3 : 15;
-  const double min_seconds = ctx.quick ? 0.002 : 0.03;
+  const int runs = ctx.quick ? 3 : 21;
+  const double min_seconds = ctx.quick ? 0.002 : 0.05;
   constexpr std::size_t kBatch = 4096;
 
   std::map<std::string, Stats> stats[kernel_count];
@@ -398,6 +398,9 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
                   std::to_string(total[k].non_finite), format_rate(r.rate), format_g(r.ratio, 2),
                   format_rate(nc.rate), format_g(nc.ratio, 2)});
   }
+  if (total[certified_scalar].max_err == 0 && total[certified_batch].max_err == 0)
+    md << "\nIn this run every certified T was the correctly rounded exact value itself (error 0), "
+       << "inside the promised 1.\n";
   md << "\n### Per input class (`atlas/refraction_kernels.csv`)\n\n"
      << md_row({"class", "cases (refracted)", "kernel", "refractions/s", "ratio to textbook double",
                 "largest T error (2⁻⁵³)", "over 2⁻⁵³", "TIR wrong", "exact fallback"})
@@ -412,8 +415,28 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
     }
   md << "\nThe certified batch form returned the scalar form's results bit for bit on "
      << (batch_mismatches == 0 ? "every case" : "all but " + std::to_string(batch_mismatches) + " cases")
-     << ". The exact fallback (GMP/MPFR) runs only for the exactly critical boundary cases "
-     << "(K = 0 can only be decided exactly), which is why the certified throughput drops there.\n\n";
+     << ". The exact fallback (GMP/MPFR; *exact fallback* column: the share of a class's cases "
+     << "that took it) ran for:";
+  for (int k : {certified_scalar, certified_batch}) {
+    md << " " << kKernelShort[k] << " —";
+    bool any = false;
+    for (const std::string& kind : classes)
+      if (stats[k][kind].exact_fraction > 0) {
+        md << (any ? "," : "") << " `" << kind << "` " << format_g(100 * stats[k][kind].exact_fraction, 2) << " %";
+        any = true;
+      }
+    md << (any ? "" : " none") << (k == certified_scalar ? ";" : ".");
+  }
+  md << " Exactly critical inputs (K = 0, in `boundary`) can only be decided exactly.";
+  bool batch_only = false;  // a class the batch form sends to the exact path more than the scalar
+  for (const std::string& kind : classes)
+    batch_only |= stats[certified_batch][kind].exact_fraction > stats[certified_scalar][kind].exact_fraction;
+  if (batch_only)
+    md << " Where the batch form takes the exact path and the scalar form does not (vectors "
+       << "outside the vector kernel's range [2⁻⁶⁰, 2⁶⁰]: the batch hands such lanes to the exact "
+       << "path, while the scalar form first rescales them by powers of two), its throughput falls "
+       << "by two orders of magnitude; the results are still certified.";
+  md << "\n\n";
 
   // §4
   md << "## §4 Where methods fail — refraction kernels\n\n"
