@@ -98,7 +98,13 @@ if(TARGET snell::viz)
               "-DEXPECT_FILES=${atlas_files}"
               "-DEXPECT_FILES_WITH_DISPLAY=${atlas_out}/atlas/refraction_throughput_error.png;${atlas_out}/atlas/refraction_near_critical.png"
               -P ${PROJECT_SOURCE_DIR}/tests/apps/run_snell.cmake)
-    set_tests_properties(snell_bench_atlas_quick PROPERTIES TIMEOUT 120)
+    set_tests_properties(snell_bench_atlas_quick PROPERTIES TIMEOUT 120 FIXTURES_SETUP atlas_quick)
+    # The written table, read back: the certified rows of every class within the bound.
+    add_test(NAME snell_bench_atlas_table
+      COMMAND ${CMAKE_COMMAND} -DCSV=${atlas_out}/atlas/refraction_kernels.csv
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/atlas/check_refraction_csv.cmake)
+    set_tests_properties(snell_bench_atlas_table PROPERTIES FIXTURES_REQUIRED atlas_quick
+      PASS_REGULAR_EXPRESSION "13 classes: the certified kernel has 0 TIR misclassifications")
   endif()
 else()
   message(STATUS "the atlas (snell bench atlas) skipped: needs snell::viz")

@@ -77,7 +77,11 @@ int atlas_main(std::span<const std::string_view> args) {
       return 0;
     } else if (args[i] == "--quick") {
       ctx.quick = true;
-    } else if (args[i] == "--out" && i + 1 < args.size()) {
+    } else if (args[i] == "--out") {
+      if (i + 1 == args.size()) {
+        std::fprintf(stderr, "snell bench atlas: --out needs a directory\n%s", usage);
+        return 2;
+      }
       ctx.out = std::string(args[++i]);
     } else {
       std::fprintf(stderr, "snell bench atlas: unknown option '%.*s'\n%s",
