@@ -230,17 +230,20 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
     std::vector<TextbookRefraction> tout(kBatch);
     std::vector<Refraction<double>> cout_(kBatch);
     volatile double sink = 0;
-    for (int k = 0; k < kernel_count; ++k) {
-      auto batch = [&] {
-        switch (Kernel(k)) {
-          case textbook_float: textbook_float_loop(fb.data(), kBatch, tout.data()); sink = sink + tout[kBatch - 1].t.x; break;
-          case textbook_double: textbook_double_loop(qb.data(), kBatch, tout.data()); sink = sink + tout[kBatch - 1].t.x; break;
-          case certified_scalar: certified_scalar_loop(qb.data(), kBatch, cout_.data()); sink = sink + cout_[kBatch - 1].direction.x; break;
-          default: snell::refract(qb, cout_); sink = sink + cout_[kBatch - 1].direction.x; break;
-        }
-      };
-      stats[k][kind].rate = best_throughput(batch, kBatch, runs, min_seconds);
-    }
+    auto batch = [&](int k) {
+      switch (Kernel(k)) {
+        case textbook_float: textbook_float_loop(fb.data(), kBatch, tout.data()); sink = sink + tout[kBatch - 1].t.x; break;
+        case textbook_double: textbook_double_loop(qb.data(), kBatch, tout.data()); sink = sink + tout[kBatch - 1].t.x; break;
+        case certified_scalar: certified_scalar_loop(qb.data(), kBatch, cout_.data()); sink = sink + cout_[kBatch - 1].direction.x; break;
+        default: snell::refract(qb, cout_); sink = sink + cout_[kBatch - 1].direction.x; break;
+      }
+    };
+    // The kernels take turns, one timing run each, so that a busy spell on this shared machine
+    // hits all of them alike and the ratios stay fair; each keeps its best run.
+    for (int r = 0; r < runs; ++r)
+      for (int k = 0; k < kernel_count; ++k)
+        stats[k][kind].rate = std::max(stats[k][kind].rate,
+                                       best_throughput([&] { batch(k); }, kBatch, 1, min_seconds));
     for (int k = 0; k < kernel_count; ++k)
       stats[k][kind].ratio = stats[k][kind].rate / stats[textbook_double][kind].rate;
     std::printf("  %-15s %5zu cases:", kind.c_str(), cs.size());
@@ -330,7 +333,7 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
   const int chart_kernels[] = {textbook_float, textbook_double, certified_scalar};
   for (int k : chart_kernels) {
     ChartSeries& s = c2.series.emplace_back();
-    s.name = k == certified_scalar ? "snell certified (scalar = batch, bit for bit)" : kKernelName[k];
+    s.name = k == certified_scalar ? "snell certified" : kKernelName[k];  // short: the legend sits on the data
     for (int b = 1; b < kBins - 1; ++b)
       if (bins[b].any[k] && bins[b].refracted > 0)
         s.points.emplace_back(std::sqrt(bin_lo(b) * bin_lo(b + 1)), std::max(bins[b].max_err[k], kFloor));
@@ -367,7 +370,8 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
      << "call per ray** and in the **batch** form `refract(span, span)`.\n\n"
      << "- **Throughput**: each class's cases cycled into a batch of 4,096, best of " << runs
      << " timing runs of ≥ " << format_g(min_seconds * 1e3) << " ms each (steady clock, one "
-     << "thread); the textbook loops are compiled for AVX-512, AVX2 and baseline x86-64 "
+     << "thread; the four kernels take turns run by run, so a busy spell on the machine hits all "
+     << "alike); the textbook loops are compiled for AVX-512, AVX2 and baseline x86-64 "
      << "(`target_clones`, as in `refraction_bench`), like snell's batch kernel. *Ratio* is the "
      << "throughput over the textbook double loop's on the same class, same run.\n"
      << "- **Largest error of T**: over the cases that both the kernel and the oracle call "
@@ -490,7 +494,11 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
      << "the x axis. Cases are grouped in half decades of distance; each point is the largest "
      << "T error in its group, on the refracted side (beyond the critical angle there is no T; "
      << "wrong decisions there are in the table below). Errors of 0 are drawn at 0.01. snell's "
-     << "batch form is bit-identical to the scalar one, so it is one series.\n\n"
+     << "batch form is bit-identical to the scalar one, so it is one series (\"snell certified\")"
+     << (total[certified_scalar].max_err == 0
+             ? "; where the legend hides the start of that series, it lies at 0.01 like the rest (every error 0: see the table)"
+             : "")
+     << ".\n\n"
      << md_row({"distance (rad)", "refracted / TIR cases", "textbook float: largest error, TIR wrong",
                 "textbook double: largest error, TIR wrong", "certified: largest error, TIR wrong"})
      << md_row({"---", "---", "---", "---", "---"});
