@@ -26,7 +26,7 @@ struct AtlasContext {
 
 struct AtlasSection {
   std::string title;                ///< "§1 Refraction kernels"
-  std::string markdown;             ///< the fragment, from its "## " heading on
+  std::string markdown;             ///< the fragment, from its "## " heading on; links relative to DIR
   std::vector<std::string> files;   ///< written, relative to DIR ("atlas/refraction_kernels.csv")
   std::vector<std::string> failed_checks;  ///< empty when every self-check of the section passed
 };
