@@ -380,7 +380,11 @@ AtlasSection refraction_section(const AtlasContext& ctx) {
      << "makes. snell's documented bound (docs/EXACTNESS.md) is **1** in these units (within 2⁻⁵³ "
      << "of exact, so at most one ulp from the correctly rounded value on [0.5, 1)). A non-finite "
      << "T counts as 2⁵⁴ (|ΔT_i| = 2, the most two unit vectors can differ). Accuracy is measured "
-     << "on the same compiled loops that are timed.\n"
+     << "on the same compiled loops that are timed — so the textbook figures are those of the "
+     << "clone this machine runs: GCC contracts a·b + c into FMA in the AVX2 and AVX-512 clones, "
+     << "which makes the textbook formula somewhat more accurate than the plain build of "
+     << "`tests/core/refraction_test.cpp` (441 of the 2,540 refracted random cases over 2⁻⁵³ "
+     << "there, docs/EXACTNESS.md).\n"
      << "- **TIR wrong**: cases whose decision (refracted or totally internally reflected) differs "
      << "from the oracle's exact one; they have no T error. *Over* counts cases with error > 1.\n\n";
 
