@@ -30,5 +30,6 @@ int view_main(Args args);
 int intersect_main(Args args);
 int lens_main(Args args);
 int design_main(Args args);
+int bench_main(Args args);
 
 }  // namespace snell::cli
