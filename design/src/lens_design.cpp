@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -346,6 +347,46 @@ class BoundWatch final : public ceres::IterationCallback {
   int streak_ = 0;
 };
 
+// LensDesignOptions::iteration_callback in Ceres' shape: skips Ceres' iteration 0 (the start's
+// evaluation, not counted in LensDesignSummary::iterations), numbers the iterations over every
+// active-set round, and stops the solve (SOLVER_TERMINATE_SUCCESSFULLY, so that Ceres keeps the
+// current point) when the user's callback returns false. Needs update_state_every_iteration.
+class UserCallback final : public ceres::IterationCallback {
+ public:
+  UserCallback(const std::function<bool(const LensDesignIteration&)>& f, int iterations_before,
+               double seconds_before, int round)
+      : f_(f), iterations_before_(iterations_before), seconds_before_(seconds_before), round_(round) {}
+
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    // Ceres' it.cost is the cost of the point the step tried (DBL_MAX when it could not be
+    // evaluated, a ray lost), whether or not the step was taken; the current point's cost is
+    // that of iteration 0 (the round's start) and of each successful step since.
+    if (it.iteration == 0 || it.step_is_successful) current_cost_ = it.cost;
+    if (it.iteration == 0) return ceres::SOLVER_CONTINUE;
+    LensDesignIteration out;
+    out.iteration = iterations_before_ + it.iteration;
+    out.active_set_round = round_;
+    out.cost = current_cost_;
+    out.trial_cost = it.cost;
+    out.cost_change = it.cost_change;
+    out.step_norm = it.step_norm;
+    out.step_is_successful = it.step_is_successful;
+    out.trust_region_radius = it.trust_region_radius;
+    out.elapsed_seconds = seconds_before_ + it.cumulative_time_in_seconds;
+    if (f_(out)) return ceres::SOLVER_CONTINUE;
+    stopped = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool stopped = false;
+
+ private:
+  const std::function<bool(const LensDesignIteration&)>& f_;
+  int iterations_before_;
+  double seconds_before_;
+  int round_;
+  double current_cost_ = 0;
+};
+
 }  // namespace
 
 std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem) {
@@ -421,6 +462,7 @@ std::ostream& operator<<(std::ostream& os, LensDesignTermination t) {
     case LensDesignTermination::convergence: return os << "CONVERGENCE";
     case LensDesignTermination::no_convergence: return os << "NO_CONVERGENCE";
     case LensDesignTermination::failure: return os << "FAILURE";
+    case LensDesignTermination::user_stopped: return os << "USER_STOPPED";
   }
   return os << "LensDesignTermination(" << static_cast<int>(t) << ')';
 }
@@ -576,11 +618,15 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   });
   solver_options.update_state_every_iteration = true;
   ceres::Solver::Summary summary;
+  bool user_stopped = false;
   for (int round = 1; round <= kActiveSetRoundsMax; ++round) {
     ceres::Problem ceres_problem;
     build(ceres_problem, fixed);
     BoundWatch watch(x, variables, fixed);
+    UserCallback user(options.iteration_callback, s.iterations, s.total_time_in_seconds, round);
     solver_options.callbacks.clear();
+    // The user's first: Ceres stops at the first callback that does not continue.
+    if (options.iteration_callback) solver_options.callbacks.push_back(&user);
     if (watch_bounds) solver_options.callbacks.push_back(&watch);
     solver_options.max_num_iterations = std::max(1, options.max_num_iterations - s.iterations);
     ceres::Solve(solver_options, &ceres_problem, &summary);
@@ -590,6 +636,10 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     s.iterations += std::max(0, summary.num_successful_steps + summary.num_unsuccessful_steps - 1);
     s.total_time_in_seconds += summary.total_time_in_seconds;
     s.active_set_rounds = round;
+    if (user.stopped) {
+      user_stopped = true;
+      break;
+    }
     const bool stopped_early = summary.termination_type == ceres::USER_SUCCESS;
     if ((summary.termination_type != ceres::CONVERGENCE && !stopped_early) ||
         s.iterations >= options.max_num_iterations)
@@ -625,6 +675,11 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     // before a solve ended on Ceres' own tolerances.
     s.termination = LensDesignTermination::no_convergence;
     s.message = "stopped on an active bound with the iteration or active-set budget spent";
+  }
+  if (user_stopped) {
+    s.termination = LensDesignTermination::user_stopped;
+    s.message = "stopped by the iteration callback after " + std::to_string(s.iterations) +
+                " iterations (the lens is the best point so far)";
   }
   s.final_cost = summary.final_cost;
   // The quadrature weights sum to 1, so 2·(ray cost)/(weight² Σ w_f w_λ) is the weighted mean

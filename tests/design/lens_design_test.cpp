@@ -1294,6 +1294,75 @@ TEST(OptimizeLens, IterationsAreCappedAtMaxNumIterations) {
   EXPECT_EQ(d.summary.iterations, 10) << d.summary;
 }
 
+// LensDesignOptions::iteration_callback: called once per iteration (summary.iterations times),
+// numbered 1, 2, …, with the current point's cost, unchanged by a rejected step (this start's
+// first five steps lose rays: their trial cost is the largest double) and falling on every
+// accepted one until the rounding floor (~1e-30 here: residuals ~u·z ≈ 2e-14 mm, where Ceres
+// accepts steps that move the cost up or down by its rounding), ending at the summary's final
+// cost; elapsed time non-decreasing. Returning false at iteration 12 (after four accepted steps)
+// stops the solve there: termination user_stopped, 12 iterations, and the lens is the current
+// point, whose cost is the one the callback saw.
+TEST(OptimizeLens, IterationCallbackSeesEveryIterationAndCanStop) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 1000.0, 0, 100, Medium::constant(1.5))};
+  p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic}};
+  p.merit.epd = 20, p.merit.z_image = 100;
+  std::vector<snell::LensDesignIteration> seen;
+  snell::LensDesignOptions o;
+  o.iteration_callback = [&](const snell::LensDesignIteration& it) {
+    seen.push_back(it);
+    return true;
+  };
+  const snell::LensDesign d = snell::optimize_lens(p, o);
+  ASSERT_EQ(d.summary.termination, snell::LensDesignTermination::convergence) << d.summary;
+  ASSERT_EQ(static_cast<int>(seen.size()), d.summary.iterations) << d.summary;
+  ASSERT_GE(seen.size(), 3u);
+  double previous = d.summary.initial_cost, time = 0;
+  int accepted = 0;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].iteration, static_cast<int>(i) + 1);
+    EXPECT_EQ(seen[i].active_set_round, 1);
+    if (seen[i].step_is_successful) {
+      if (previous > 1e-25) {
+        EXPECT_LT(seen[i].cost, previous) << "iteration " << i + 1;
+      }
+      EXPECT_EQ(seen[i].cost, seen[i].trial_cost);
+      EXPECT_GT(seen[i].step_norm, 0);
+      ++accepted;
+    } else {
+      EXPECT_EQ(seen[i].cost, previous) << "iteration " << i + 1;
+    }
+    EXPECT_GE(seen[i].elapsed_seconds, time);
+    previous = seen[i].cost, time = seen[i].elapsed_seconds;
+  }
+  EXPECT_GE(accepted, 3);
+  // At the rounding floor Ceres' final cost is the least it met (6.7e-31 at iteration 28 here),
+  // not the last accepted point's (1.0e-30): the same to the floor.
+  EXPECT_NEAR(seen.back().cost, d.summary.final_cost, 1e-25);
+  std::cout << "iteration callback: " << seen.size() << " iterations, cost " << seen.front().cost
+            << " -> " << seen.back().cost << '\n';
+
+  std::vector<double> costs;
+  o.iteration_callback = [&](const snell::LensDesignIteration& it) {
+    costs.push_back(it.cost);
+    return it.iteration < 12;
+  };
+  const snell::LensDesign stopped = snell::optimize_lens(p, o);
+  EXPECT_EQ(stopped.summary.termination, snell::LensDesignTermination::user_stopped) << stopped.summary;
+  EXPECT_FALSE(stopped.summary.IsSolutionUsable());
+  EXPECT_EQ(stopped.summary.iterations, 12) << stopped.summary;
+  EXPECT_EQ(costs.size(), 12u);
+  EXPECT_EQ(costs.back(), seen[11].cost);  // the same path as the run that went on
+  EXPECT_NE(stopped.summary.message.find("iteration callback"), std::string::npos) << stopped.summary;
+  EXPECT_NE(stopped.summary.BriefReport().find("USER_STOPPED"), std::string::npos);
+  EXPECT_EQ(stopped.summary.final_cost, costs.back());
+  EXPECT_LT(stopped.summary.final_cost, stopped.summary.initial_cost);
+  // The lens returned is the point reached: its conic has moved from the start, not yet all the
+  // way to the converged answer.
+  EXPECT_NE(stopped.lens.surfaces[0].conic, p.lens.surfaces[0].conic);
+  EXPECT_NE(stopped.lens.surfaces[0].conic, d.lens.surfaces[0].conic);
+}
+
 // A run over two weighted fields (0° and 4°, weights 1 and 0.5) and two wavelengths: its final RMS
 // is the weighted RMS over every field and wavelength, √(Σ w_f w_λ rms_fλ² / Σ w_f w_λ), each
 // field's polychromatic rms from core's spot() about that field's d chief ray.

@@ -46,6 +46,7 @@
 #include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
 
+#include <functional>
 #include <iosfwd>
 #include <limits>
 #include <string>
@@ -144,6 +145,22 @@ struct LensDesignProblem {
   std::vector<LensOperand> operands;     ///< added to the ray merit (or alone, merit.weight = 0)
 };
 
+/// One iteration of the solve, as Ceres' IterationSummary reports it (the fields a progress line
+/// needs), passed to LensDesignOptions::iteration_callback after each Levenberg–Marquardt step.
+struct LensDesignIteration {
+  int iteration = 0;            ///< 1, 2, … over every active-set round (LensDesignSummary's count)
+  int active_set_round = 1;     ///< the Ceres solve this step belongs to
+  double cost = 0;              ///< ½|r|² at the current point (after the step if it was taken)
+  /// ½|r|² at the point the step tried (Ceres' IterationSummary::cost), taken or not; the largest
+  /// double when it could not be evaluated (a ray missed, TIR)
+  double trial_cost = 0;
+  double cost_change = 0;       ///< the decrease of the cost the step made (Ceres' cost_change)
+  double step_norm = 0;         ///< |Δx| of the step tried (in the variables' units)
+  bool step_is_successful = false;
+  double trust_region_radius = 0;
+  double elapsed_seconds = 0;   ///< since optimize_lens started solving (every round)
+};
+
 struct LensDesignOptions {
   /// Ceres' stopping rules (ceres::Solver::Options), tighter than Ceres' defaults (1e-6, 1e-10,
   /// 1e-8), which would stop ~1e-5 away from a zero-residual optimum. A zero-residual problem
@@ -156,6 +173,13 @@ struct LensDesignOptions {
   double gradient_tolerance = 1e-30;
   double parameter_tolerance = 1e-15;
 
+  /// Called after every iteration (Ceres' IterationCallback, without its iteration 0, the
+  /// start's evaluation), so it is called LensDesignSummary::iterations times. Return false to
+  /// stop: the solve ends at once with termination user_stopped and the lens at the current point
+  /// (the best so far: Levenberg–Marquardt only takes steps that lower the cost). Empty: none.
+  /// It runs on the solving thread; it may print, and it may read a flag a signal handler sets.
+  std::function<bool(const LensDesignIteration&)> iteration_callback;
+
   /// true if every field is usable; otherwise false, with *error (if given) naming the field.
   bool IsValid(std::string* error = nullptr) const;
 };
@@ -165,6 +189,7 @@ enum class LensDesignTermination {
   convergence,     ///< a stopping tolerance was met
   no_convergence,  ///< max_num_iterations reached first
   failure,         ///< the solver could not proceed (e.g. the start's rays miss or TIR)
+  user_stopped,    ///< LensDesignOptions::iteration_callback returned false
 };
 std::ostream& operator<<(std::ostream& os, LensDesignTermination t);
 
@@ -185,6 +210,8 @@ struct LensDesignSummary {
   double final_rms = 0;
   double total_time_in_seconds = 0;
 
+  /// Only convergence: a user_stopped lens is the best point so far, usable as a start, not an
+  /// answer.
   bool IsSolutionUsable() const { return termination == LensDesignTermination::convergence; }
   /// One line: "lens design: CONVERGENCE after 9 iterations, RMS spot 1.2e-01 -> 3.4e-15 mm ...".
   std::string BriefReport() const;
