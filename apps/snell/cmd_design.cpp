@@ -27,13 +27,17 @@
 #include <fstream>
 #include <iterator>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace snell::cli {
 namespace {
@@ -43,9 +47,12 @@ constexpr std::string_view usage =
     "       snell design --design FILE.json [LENS] [options]\n\n"
     "Optimises a lens (.lens, .zmx or neutral JSON, as snell lens reads) with snell::design's\n"
     "optimize_lens (Ceres Levenberg-Marquardt, exact derivatives through the real-ray trace) and\n"
-    "prints the variables and figures before and after. Default merit: the RMS spot radius of the\n"
-    "on-axis collimated beam of the file's entrance-pupil diameter, at its primary wavelength, on\n"
-    "the fixed image plane at the paraxial focus of the start lens (Gaussian-quadrature pupil).\n\n"
+    "prints the variables and figures before and after. Default merit: the polychromatic RMS spot\n"
+    "radius over the file's fields and weighted wavelengths (each about its field's chief ray at the\n"
+    "primary), launched from the file's object through the paraxial entrance pupil of its stop, on\n"
+    "the fixed image plane at the paraxial focus of the start lens (Gaussian-quadrature pupil).\n"
+    "Progress: one line per iteration on standard error (a progress bar on a terminal). Ctrl-C\n"
+    "stops the solve and reports (and with --out writes) the best lens so far, exit status 130.\n\n"
     "variables (at least one):\n"
     "  --vary S:PARAM[:LO:HI]  S the surface number (1-based); PARAM radius, curvature, conic,\n"
     "                thickness (the gap after S; not the last surface's), a4, a6, ..., a16;\n"
@@ -53,7 +60,10 @@ constexpr std::string_view usage =
     "                (radius bounds: both finite, of one sign)\n"
     "merit and operands:\n"
     "  --image-z Z         the image plane at z = Z mm from surface 1 (default: paraxial focus)\n"
-    "  --field DEG         the merit's field angle (default 0: on axis)\n"
+    "  --field DEG         the merit's one field, an angle (default: every field of the file)\n"
+    "  --primary-wavelength  the merit at the primary wavelength only (default: every wavelength\n"
+    "                      of the file, with its weight)\n"
+    "  --aim               real-ray aiming at the stop (on the start lens)\n"
     "  --rings N --arms N  the Gaussian-quadrature pupil (default 4 rings, 6 arms)\n"
     "  --ray-weight W      weight of the ray merit (default 1; 0 = operands only, no rays)\n"
     "  --efl F[:W]         EFL target F mm, weight W (default 1)\n"
@@ -72,7 +82,7 @@ constexpr std::string_view usage =
     "  --layout PNG    layouts before and after (needs an X server: xvfb-run -a)\n"
     "  --json          the report as one JSON object (17-digit numbers)\n\n"
     "exit status: 0 converged, 1 no convergence, solver failure or a file that could not be\n"
-    "written, 2 bad arguments or unreadable lens\n";
+    "written, 2 bad arguments or unreadable lens, 130 interrupted (Ctrl-C)\n";
 
 int usage_error(const std::string& what) {
   std::fprintf(stderr, "snell design: %s\n(see 'snell design --help')\n", what.c_str());
@@ -178,12 +188,13 @@ std::string expand_design_file(const std::string& file, std::vector<std::string>
       } else {
         return bad("expected true, false or a weight");
       }
-    } else if (key == "json") {
+    } else if (key == "json" || key == "primary_wavelength" || key == "aim") {
       if (!v.is_boolean()) return bad("expected true or false");
       if (v.get<bool>()) out.push_back(option);
     } else {
       return bad("unknown key (lens, vary, image_z, field, rings, arms, ray_weight, efl, seidel_spherical, "
-                 "min_centre, max_centre, min_edge, max_edge, max_iterations, out, spot, layout, json)");
+                 "min_centre, max_centre, min_edge, max_edge, max_iterations, primary_wavelength, aim, out, spot, "
+                 "layout, json)");
     }
   }
   if (!j.contains("lens")) return file + ": no \"lens\"";
@@ -308,6 +319,7 @@ std::string termination_name(LensDesignTermination t) {
     case LensDesignTermination::convergence: return "convergence";
     case LensDesignTermination::no_convergence: return "no_convergence";
     case LensDesignTermination::failure: return "failure";
+    case LensDesignTermination::user_stopped: return "interrupted";  // the CLI stops only on Ctrl-C
   }
   return "?";
 }
@@ -340,6 +352,22 @@ std::optional<double> operand_value(const SequentialLens& lens, const LensOperan
 
 #endif
 
+// Ctrl-C during the solve: the handler only sets the flag (and restores the default action, so
+// that a second Ctrl-C kills); the iteration callback sees it and stops the solve, and the best
+// lens so far is reported and written.
+constexpr int exit_interrupted = 130;  // 128 + SIGINT, the shell's status for a Ctrl-C'd command
+volatile std::sig_atomic_t interrupted = 0;
+[[maybe_unused]] void on_sigint(int) {
+  interrupted = 1;
+  std::signal(SIGINT, SIG_DFL);
+}
+
+// A progress bar of `width` characters for done / total.
+[[maybe_unused]] std::string progress_bar(int done, int total, int width) {
+  const int filled = total > 0 ? std::clamp(done * width / total, 0, width) : 0;
+  return std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.');
+}
+
 }  // namespace
 
 int design_main(Args command_line) {
@@ -370,7 +398,9 @@ int design_main(Args command_line) {
   std::vector<std::string> vary_texts;
   bool json = false;
   std::optional<double> image_z, efl;
-  double efl_weight = 1, field_deg = 0, ray_weight = 1;
+  double efl_weight = 1, ray_weight = 1;
+  std::optional<double> field_deg;  // --field: the merit's one field (default: the file's fields)
+  bool primary_only = false, aim = false;
   std::optional<double> seidel_weight;
   int rings = 4, arms = 6, max_iterations = 50;
   struct HingeText {
@@ -393,6 +423,10 @@ int design_main(Args command_line) {
       return exit_ok;
     } else if (a == "--json") {
       json = true;
+    } else if (a == "--primary-wavelength") {
+      primary_only = true;
+    } else if (a == "--aim") {
+      aim = true;
     } else if (a == "--vary") {
       if (!value(v)) return need("S:PARAM[:LO:HI]");
       vary_texts.push_back(v);
@@ -405,7 +439,7 @@ int design_main(Args command_line) {
       if (!x || !std::isfinite(*x) || (a == "--ray-weight" && *x < 0))
         return usage_error(std::string(a) + " " + v + ": not a " + (a == "--ray-weight" ? "non-negative " : "") +
                            "finite number");
-      (a == "--image-z" ? image_z.emplace() : a == "--field" ? field_deg : ray_weight) = *x;
+      (a == "--image-z" ? image_z.emplace() : a == "--field" ? field_deg.emplace() : ray_weight) = *x;
     } else if (a == "--rings" || a == "--arms" || a == "--max-iterations") {
       if (!value(v)) return need("a positive integer");
       const auto n = parse_int(v);
@@ -440,7 +474,7 @@ int design_main(Args command_line) {
   if (path.empty()) return usage_error("no lens file given");
   if (vary_texts.empty()) return usage_error("no variable: give at least one --vary S:PARAM");
 #if !SNELL_CLI_HAVE_GEOMETRY || !SNELL_CLI_HAVE_DESIGN
-  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)ray_weight, (void)efl_weight;
+  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)primary_only, (void)aim, (void)ray_weight, (void)efl_weight;
   std::fprintf(stderr, "snell design: this snell was built without snell::geometry or snell::design\n");
   return exit_usage;
 #else
@@ -465,9 +499,6 @@ int design_main(Args command_line) {
   }
   const LensFile& file = read.file;
   const int n = static_cast<int>(file.lens.surfaces.size());
-  if (std::isfinite(file.lens.object_distance))
-    return usage_error(path + ": the object is at a finite distance; the merit traces collimated beams "
-                              "(an object at infinity) only");
 
   std::vector<VarySpec> specs;
   for (const std::string& t : vary_texts) {
@@ -487,7 +518,21 @@ int design_main(Args command_line) {
   const double wl = file.wavelength_um;
   problem.merit.wavelength_um = wl;
   problem.merit.epd = file.entrance_pupil_diameter;
-  problem.merit.field_deg = field_deg;
+  // The merit's fields: --field's one angle, or every field of the file (weight 1 each: a .lens
+  // has no field weights), or on axis when the file has none. Its wavelengths: the file's with
+  // their weights (the primary among them is the chief rays' reference), or the primary alone.
+  if (field_deg) {
+    problem.merit.fields = {{Field::angle(*field_deg), 1}};
+  } else if (!file.fields.empty()) {
+    for (const Field& f : file.fields) problem.merit.fields.push_back({f, 1});
+  } else {
+    problem.merit.fields = {{std::isfinite(file.lens.object_distance) ? Field::object_height(0) : Field::angle(0), 1}};
+  }
+  if (!primary_only)
+    for (const WeightedWavelength& w : read.wavelengths) problem.merit.wavelengths.push_back({w.um, w.weight});
+  if (problem.merit.wavelengths.empty()) problem.merit.wavelengths = {{wl, 1}};
+  problem.merit.stop_surface = file.stop_surface;
+  problem.merit.aim = aim;
   problem.merit.rings = rings;
   problem.merit.arms = arms;
   problem.merit.weight = ray_weight;
@@ -521,23 +566,47 @@ int design_main(Args command_line) {
   }
   LensDesignOptions options;
   options.max_num_iterations = max_iterations;
-  if (field_deg != 0 && file.stop_surface != 1)
-    std::fprintf(stderr, "snell design: note: the merit's pupil is on surface 1's plane (no ray aiming), not on the "
-                 "file's stop (surface %d): at --field %g the merit's beam is not the file's\n", file.stop_surface,
-                 field_deg);
-
-  // optimize_lens has no iteration callback (Ceres' IterationCallback is not reachable through
-  // it): the progress on standard error is this line before and the summary after.
+  // Progress on standard error: a line before, one per iteration (on a terminal one updating line
+  // with a progress bar), the summary after. SNELL_DESIGN_TEST_SIGINT_AFTER=N (a testing aid)
+  // raises SIGINT from the callback after iteration N, so that a test takes the Ctrl-C path.
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  int sigint_after = 0;
+  if (const char* e = std::getenv("SNELL_DESIGN_TEST_SIGINT_AFTER")) sigint_after = parse_int(e).value_or(0);
+  bool bar_open = false;
+  options.iteration_callback = [&](const LensDesignIteration& it) {
+    const char* rejected = it.step_is_successful ? "" : " (rejected)";
+    if (tty) {
+      std::fprintf(stderr, "\r  [%s] %3d/%d  merit %.6e  step %.3e  %.2f s%s\033[K",
+                   progress_bar(it.iteration, max_iterations, 30).c_str(), it.iteration, max_iterations, it.cost,
+                   it.step_norm, it.elapsed_seconds, rejected);
+      bar_open = true;
+    } else {
+      std::fprintf(stderr, "snell design: iteration %d: merit %.6e, step %.3e, %.3f s%s\n", it.iteration, it.cost,
+                   it.step_norm, it.elapsed_seconds, rejected);
+    }
+    std::fflush(stderr);
+    if (sigint_after > 0 && it.iteration == sigint_after) std::raise(SIGINT);
+    return interrupted == 0;
+  };
   std::fprintf(stderr, "snell design: %s: %zu variable(s), merit %s, image plane z = %.12g mm: optimising\n",
                path.c_str(), specs.size(), ray_weight > 0 ? "RMS spot radius" : "operands only",
                problem.merit.z_image);
   LensDesign design;
+  interrupted = 0;
+  const auto previous_handler = std::signal(SIGINT, on_sigint);
   try {
     design = optimize_lens(problem, options);
   } catch (const InvalidInput& e) {  // what the library refuses (a start outside its bounds, …)
+    std::signal(SIGINT, previous_handler);
+    if (bar_open) std::fputc('\n', stderr);
     return usage_error(e.what());
   }
+  std::signal(SIGINT, previous_handler);
+  if (bar_open) std::fputc('\n', stderr);
   const LensDesignSummary& sum = design.summary;
+  const bool was_interrupted = sum.termination == LensDesignTermination::user_stopped && interrupted != 0;
+  if (was_interrupted) std::fprintf(stderr, "snell design: interrupted: the best lens so far is reported%s\n",
+                                    out_prefix.empty() ? "" : " and written");
   std::fprintf(stderr, "snell design: %s\n", sum.BriefReport().c_str());
 
   std::optional<double> efl_after;
@@ -546,6 +615,7 @@ int design_main(Args command_line) {
   } catch (const InvalidInput&) {
   }
   int status = sum.IsSolutionUsable() ? exit_ok : exit_bad_input;
+  if (was_interrupted) status = exit_interrupted;
 
   // The optimised prescription: the file's, with the new surfaces. The aperture is written as the
   // EPD the merit used (an f-number would move with the new EFL).
@@ -627,7 +697,7 @@ int design_main(Args command_line) {
     return std::string(buf);
   };
   for (const std::string& e : write_errors) std::fprintf(stderr, "snell design: %s\n", e.c_str());
-  if (!write_errors.empty()) status = exit_bad_input;
+  if (!write_errors.empty() && !was_interrupted) status = exit_bad_input;
 
   const auto param_name = [](const VarySpec& s) {
     switch (s.variable.parameter) {
@@ -679,6 +749,12 @@ int design_main(Args command_line) {
       }
       fields.push_back(std::move(o));
     }
+    nlohmann::json merit_fields = nlohmann::json::array(), merit_wavelengths = nlohmann::json::array();
+    for (const MeritField& f : problem.merit.fields)
+      merit_fields.push_back({{f.field.kind == Field::Kind::angle ? "angle_deg" : "object_height_mm", f.field.value},
+                              {"weight", f.weight}});
+    for (const MeritWavelength& w : problem.merit.wavelengths)
+      merit_wavelengths.push_back({{"um", w.wavelength_um}, {"weight", w.weight}, {"primary", w.wavelength_um == wl}});
     nlohmann::json surfaces = nlohmann::json::array();
     for (const SequentialSurface& s : after.file.lens.surfaces)  // as written by --out
       surfaces.push_back({{"curvature_per_mm", s.curvature},
@@ -689,7 +765,10 @@ int design_main(Args command_line) {
         {"lens", path}, {"name", file.name}, {"variables", vars}, {"operands", ops},
         {"merit", {{"kind", ray_weight > 0 ? "rms_spot_radius" : "operands_only"}, {"wavelength_um", wl},
                    {"epd_mm", problem.merit.epd}, {"z_image_mm", problem.merit.z_image},
-                   {"field_deg", field_deg}, {"rings", rings}, {"arms", arms}, {"weight", ray_weight}}},
+                   {"fields", merit_fields}, {"wavelengths", merit_wavelengths},
+                   {"stop_surface", problem.merit.stop_surface}, {"ray_aiming", aim},
+                   {"rings", rings}, {"arms", arms}, {"weight", ray_weight}}},
+        {"interrupted", was_interrupted},
         {"rays", sum.rays},
         {"initial_cost", sum.initial_cost}, {"final_cost", sum.final_cost},
         {"initial_rms_mm", sum.initial_rms}, {"final_rms_mm", sum.final_rms},
@@ -703,11 +782,21 @@ int design_main(Args command_line) {
     std::cout << out.dump() << '\n';
   } else {
     std::printf("%s: %s, %zu variable(s)\n", path.c_str(), file.name.c_str(), specs.size());
-    std::printf("  merit: %s, field %g deg, %.4f nm, EPD %.6g mm, image plane z = %.12g mm%s, %d rays "
-                "(Gaussian quadrature %d rings x %d arms)\n",
-                ray_weight > 0 ? "RMS spot radius about the chief ray" : "operands only", field_deg, wl * 1000,
-                problem.merit.epd, problem.merit.z_image, image_z ? "" : " (paraxial focus of the start)", sum.rays,
-                rings, arms);
+    std::string fields_text, wavelengths_text;
+    for (const MeritField& f : problem.merit.fields)
+      fields_text += (fields_text.empty() ? "" : ", ") + field_text(f.field);
+    for (const MeritWavelength& w : problem.merit.wavelengths) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%s%.4f nm%s:%g", wavelengths_text.empty() ? "" : ", ", w.wavelength_um * 1000,
+                    w.wavelength_um == wl ? "*" : "", w.weight);
+      wavelengths_text += b;
+    }
+    std::printf("  merit: %s, fields %s, wavelengths %s (* primary, :weight), EPD %.6g mm, stop surface %d%s, "
+                "image plane z = %.12g mm%s, %d rays (Gaussian quadrature %d rings x %d arms per field and "
+                "wavelength)\n",
+                ray_weight > 0 ? "RMS spot radius about the chief ray" : "operands only", fields_text.c_str(),
+                wavelengths_text.c_str(), problem.merit.epd, problem.merit.stop_surface, aim ? " (ray aiming)" : "",
+                problem.merit.z_image, image_z ? "" : " (paraxial focus of the start)", sum.rays, rings, arms);
     std::printf("\n  %-30s %24s   %24s\n", "variable", "before", "after");
     for (const VarySpec& s : specs) {
       std::string label = std::to_string(s.variable.surface) + ":" + param_name(s);

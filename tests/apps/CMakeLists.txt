@@ -295,24 +295,25 @@ endif()
 # spot at the rounding floor on the paraxial image plane; --spot (and --layout with a display)
 # writes before and after pictures; one iteration is not convergence (status 1); the Cooke
 # triplet's N-LAK9, not in the catalogue, cannot be named in a .zmx (status 1, the .lens is still
-# written); bad --vary specs and hinge specs exit 2 naming the argument; a design file.
+# written); bad --vary specs and hinge specs exit 2 naming the argument; a design file. The oracle
+# is on axis (--field 0): by default the merit takes every field of the file, here 0 and 2 deg.
 if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   set(oracle_b ${data}/plano_convex_oracle_b.lens)
   add_test(NAME snell_design_oracle_b_json
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
-            "-DOPTION=--vary;2:conic;--json" -DOUTPUT=${out}/design_oracle_b.json -DEXPECT_RC=0
+            "-DOPTION=--vary;2:conic;--field;0;--json" -DOUTPUT=${out}/design_oracle_b.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"fields\":\\[\\{\"angle_deg\":0\\.0,\"rays_after\":1261,.*\"rms_radius_chief_mm_after\":[0-9.]+e-1[0-9],.*\"final_rms_mm\":[0-9.]+e-1[0-9],.*\"merit\":\\{\"arms\":6,.*\"z_image_mm\":10[34]\\.[0-9]*\\}.*\"surfaces\":\\[\\{\"aspheric\":\\[\\],\"conic\":0\\.0,.*\\{\"aspheric\":\\[\\],\"conic\":-2\\.2(50000000000|49999999999)[0-9]*,.*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,"
             "-DSTDERR_REGEX=lens design: CONVERGENCE" -P ${run_snell})
   add_test(NAME snell_design_oracle_b_table
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
-            "-DOPTION=--vary;2:conic:-3:0;--efl;100" -DOUTPUT=${out}/design_oracle_b.txt -DEXPECT_RC=0
+            "-DOPTION=--vary;2:conic:-3:0;--efl;100;--field;0" -DOUTPUT=${out}/design_oracle_b.txt -DEXPECT_RC=0
             "-DSTDOUT_REGEX=2:conic \\[-3, 0\\] +0 +-2\\.2(50000000000|49999999999)[0-9]*\n.*RMS spot radius mm +[0-9.]+e-0[0-9] +[0-9.]+e-1[0-9]\n +EFL mm +100 +100\n.*\n  0 deg +[0-9.]+e-01 +[0-9.]+e-1[0-9] .*convergence after"
             -P ${run_snell})
   set(design_out ${out}/design_oracle_b_out)
   set(design_pictures ${out}/design_spot-before.png ${out}/design_spot-after.png)
   add_test(NAME snell_design_out
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
-            "-DOPTION=--vary;2:conic;--out;${design_out};--spot;${out}/design_spot.png"
+            "-DOPTION=--vary;2:conic;--field;0;--out;${design_out};--spot;${out}/design_spot.png"
             -DOUTPUT=${out}/design_out.txt -DEXPECT_RC=0 "-DSTDOUT_REGEX=wrote .*design_oracle_b_out\\.lens\n.*wrote .*design_oracle_b_out\\.zmx"
             "-DEXPECT_FILES=${design_out}.lens;${design_out}.zmx;${design_pictures}" -P ${run_snell})
   set_tests_properties(snell_design_out PROPERTIES FIXTURES_SETUP snell_design_written)
@@ -329,7 +330,7 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   # holds it as EVENASPH PARM 2 and reads back.
   add_test(NAME snell_design_asphere_out
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
-            "-DOPTION=--vary;2:a4;--vary;2:a6;--vary;2:a8;--out;${out}/design_asphere"
+            "-DOPTION=--vary;2:a4;--vary;2:a6;--vary;2:a8;--field;0;--out;${out}/design_asphere"
             -DOUTPUT=${out}/design_asphere.txt -DEXPECT_RC=0
             "-DSTDOUT_REGEX=2:a4 +0 +2\\.2(49|50)[0-9]*e-06\n.*RMS spot radius mm +[0-9.]+e-01 +[0-9.]+e-0[89]"
             "-DEXPECT_FILES=${out}/design_asphere.lens;${out}/design_asphere.zmx" -P ${run_snell})
@@ -341,7 +342,7 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
   if(TARGET snell::viz)
     add_test(NAME snell_design_layout
       COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
-              "-DOPTION=--vary;2:conic;--layout;${out}/design_layout.png"
+              "-DOPTION=--vary;2:conic;--field;0;--layout;${out}/design_layout.png"
               -DOUTPUT=${out}/design_layout.txt -DEXPECT_RC=0 -DEXPECT_RC_WITHOUT_DISPLAY=1
               "-DEXPECT_FILES_WITH_DISPLAY=${out}/design_layout-before.png;${out}/design_layout-after.png"
               -P ${run_snell})
@@ -387,6 +388,51 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
             "-DOPTION=--design;${data}/oracle_b.design.json;--json" -DOUTPUT=${out}/design_file.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"operands\":\\[\\{\"after\":100\\.0,.*\"quantity\":\"efl\".*\"quantity\":\"edge_thickness_min\",\"surface\":1,.*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,\"before\":0\\.0,\"lower\":-3\\.0,"
+            -P ${run_snell})
+  # Without --field the merit is over the file's fields (0 and 2 deg): 2 x 24 rays, both listed.
+  add_test(NAME snell_design_file_fields
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--json" -DOUTPUT=${out}/design_file_fields.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"merit\":\\{\"arms\":6,\"epd_mm\":[0-9.]+,\"fields\":\\[\\{\"angle_deg\":0\\.0,\"weight\":1\\.0\\},\\{\"angle_deg\":2\\.0,\"weight\":1\\.0\\}\\],.*\"stop_surface\":1,.*\"rays\":48,"
+            -P ${run_snell})
+  # Progress: one line per iteration on standard error (not a terminal under CTest: plain lines).
+  add_test(NAME snell_design_progress
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--field;0" -DOUTPUT=${out}/design_progress.txt -DEXPECT_RC=0
+            "-DSTDERR_REGEX=optimising\nsnell design: iteration 1: merit [0-9.]+e[-+][0-9]+, step [0-9.]+e[-+][0-9]+, [0-9.]+ s\nsnell design: iteration 2: merit .*\nsnell design: lens design: CONVERGENCE"
+            -P ${run_snell})
+  # Ctrl-C: SNELL_DESIGN_TEST_SIGINT_AFTER=2 (a testing aid) raises SIGINT from the iteration
+  # callback after iteration 2; the handler's flag stops the solve, the best lens so far is
+  # reported ("interrupted") and written, exit status 130; the .lens reads back.
+  set(design_int ${out}/design_interrupted)
+  add_test(NAME snell_design_interrupted
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--field;0;--out;${design_int};--json" -DOUTPUT=${out}/design_interrupted.json
+            -DEXPECT_RC=130
+            "-DSTDOUT_REGEX=\"interrupted\":true,\"iterations\":2,.*\"termination\":\"interrupted\".*\"written\":\\{\"lens\":\"[^\"]*design_interrupted\\.lens\",\"zmx\":\"[^\"]*design_interrupted\\.zmx\"\\}"
+            "-DSTDERR_REGEX=iteration 2: .*\nsnell design: interrupted: the best lens so far is reported and written\nsnell design: lens design: USER_STOPPED after 2 iterations"
+            "-DEXPECT_FILES=${design_int}.lens;${design_int}.zmx" -P ${run_snell})
+  set_tests_properties(snell_design_interrupted PROPERTIES ENVIRONMENT SNELL_DESIGN_TEST_SIGINT_AFTER=2
+                       FIXTURES_SETUP snell_design_interrupted_written)
+  add_test(NAME snell_design_interrupted_reads_back
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${design_int}.lens -DOPTION=--json
+            -DOUTPUT=${out}/design_interrupted_lens.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"fields\":\\[\\{\"angle_deg\":0\\.0,.*\"rms_radius_chief_mm\":[0-9.]+e-0[0-9]," -P ${run_snell})
+  set_tests_properties(snell_design_interrupted_reads_back PROPERTIES FIXTURES_REQUIRED snell_design_interrupted_written)
+  # The achromat of docs/DESIGN.md from a .lens with the F, d and C lines: the merit is over the
+  # three (72 rays), the polychromatic RMS falls from 5.6e-2 to ~1.9e-3 mm, the EFL is held at 100.
+  add_test(NAME snell_design_achromat
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/achromat_doublet.lens
+            "-DOPTION=--vary;1:thickness;--vary;2:radius;--vary;3:radius;--vary;4:curvature;--efl;100;--max-iterations;100;--json"
+            -DOUTPUT=${out}/design_achromat.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"efl_after_mm\":(100\\.0|99\\.9999)[0-9]*,.*\"final_rms_mm\":0\\.00(1[89]|2[0-4])[0-9]*,.*\"initial_rms_mm\":0\\.056[0-9]*,.*\"wavelengths\":\\[\\{\"primary\":false,\"um\":0\\.4861327,\"weight\":1\\.0\\},\\{\"primary\":true,\"um\":0\\.5875618,\"weight\":1\\.0\\},\\{\"primary\":false,\"um\":0\\.6562725,\"weight\":1\\.0\\}\\].*\"rays\":72,.*\"termination\":\"convergence\""
+            -P ${run_snell})
+  # A finite object and a stop behind the lens (surface 3), three weighted wavelengths, two
+  # object-height fields: launched through Beam, no longer refused.
+  add_test(NAME snell_design_finite_object
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/singlet_finite_object.lens
+            "-DOPTION=--vary;1:radius;--vary;2:radius;--json" -DOUTPUT=${out}/design_finite_object.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"merit\":\\{\"arms\":6,\"epd_mm\":[0-9.]+,\"fields\":\\[\\{\"object_height_mm\":0\\.0,\"weight\":1\\.0\\},\\{\"object_height_mm\":20\\.0,\"weight\":1\\.0\\}\\],.*\"stop_surface\":3,.*\"weight\":2\\.0.*\"rays\":144,.*\"termination\":\"convergence\""
             -P ${run_snell})
   add_test(NAME snell_design_file_bad_key
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
