@@ -427,6 +427,12 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
             -DOUTPUT=${out}/design_achromat.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"efl_after_mm\":(100\\.0|99\\.9999)[0-9]*,.*\"final_rms_mm\":0\\.00(1[89]|2[0-4])[0-9]*,.*\"initial_rms_mm\":0\\.056[0-9]*,.*\"wavelengths\":\\[\\{\"primary\":false,\"um\":0\\.4861327,\"weight\":1\\.0\\},\\{\"primary\":true,\"um\":0\\.5875618,\"weight\":1\\.0\\},\\{\"primary\":false,\"um\":0\\.6562725,\"weight\":1\\.0\\}\\].*\"rays\":72,.*\"termination\":\"convergence\""
             -P ${run_snell})
+  # --primary-wavelength narrows the achromat's merit to the d line alone: 24 rays, one wavelength.
+  add_test(NAME snell_design_primary_wavelength
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/achromat_doublet.lens
+            "-DOPTION=--vary;2:radius;--primary-wavelength;--json" -DOUTPUT=${out}/design_primary.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"wavelengths\":\\[\\{\"primary\":true,\"um\":0\\.5875618,\"weight\":1\\.0\\}\\],.*\"rays\":24,"
+            -P ${run_snell})
   # A finite object and a stop behind the lens (surface 3), three weighted wavelengths, two
   # object-height fields: launched through Beam, no longer refused.
   add_test(NAME snell_design_finite_object
