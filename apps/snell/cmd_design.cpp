@@ -355,8 +355,8 @@ std::optional<double> operand_value(const SequentialLens& lens, const LensOperan
 // Ctrl-C during the solve: the handler only sets the flag (and restores the default action, so
 // that a second Ctrl-C kills); the iteration callback sees it and stops the solve, and the best
 // lens so far is reported and written.
-constexpr int exit_interrupted = 130;  // 128 + SIGINT, the shell's status for a Ctrl-C'd command
-volatile std::sig_atomic_t interrupted = 0;
+[[maybe_unused]] constexpr int exit_interrupted = 130;  // 128 + SIGINT, the shell's status for a Ctrl-C'd command
+[[maybe_unused]] volatile std::sig_atomic_t interrupted = 0;
 [[maybe_unused]] void on_sigint(int) {
   interrupted = 1;
   std::signal(SIGINT, SIG_DFL);
