@@ -1363,6 +1363,37 @@ TEST(OptimizeLens, IterationCallbackSeesEveryIterationAndCanStop) {
   EXPECT_NE(stopped.lens.surfaces[0].conic, d.lens.surfaces[0].conic);
 }
 
+// Over active-set rounds (the bounded conic above: BoundWatch stops a round, K is held, c solved
+// again) the callback is still called once per counted iteration, numbered on across the rounds,
+// each round's number non-decreasing, the last the summary's; and the callback does not change
+// the path (the same answer as without it, bit for bit).
+TEST(OptimizeLens, IterationCallbackCountsAcrossActiveSetRounds) {
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 60.0, 0, 100, Medium::constant(1.5))};
+  p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic, -0.3, 0.5}};
+  p.merit.epd = 20, p.merit.z_image = 100;
+  std::vector<snell::LensDesignIteration> seen;
+  snell::LensDesignOptions o;
+  o.iteration_callback = [&](const snell::LensDesignIteration& it) {
+    seen.push_back(it);
+    return true;
+  };
+  const snell::LensDesign d = snell::optimize_lens(p, o);
+  const snell::LensDesign plain = snell::optimize_lens(p);
+  ASSERT_TRUE(d.summary.IsSolutionUsable()) << d.summary;
+  ASSERT_GE(d.summary.active_set_rounds, 2);
+  ASSERT_EQ(static_cast<int>(seen.size()), d.summary.iterations);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].iteration, static_cast<int>(i) + 1);
+    if (i > 0) {
+      EXPECT_GE(seen[i].active_set_round, seen[i - 1].active_set_round);
+    }
+  }
+  EXPECT_EQ(seen.back().active_set_round, d.summary.active_set_rounds);
+  EXPECT_EQ(d.lens.surfaces[0].curvature, plain.lens.surfaces[0].curvature);
+  EXPECT_EQ(d.summary.iterations, plain.summary.iterations);
+}
+
 // A run over two weighted fields (0° and 4°, weights 1 and 0.5) and two wavelengths: its final RMS
 // is the weighted RMS over every field and wavelength, √(Σ w_f w_λ rms_fλ² / Σ w_f w_λ), each
 // field's polychromatic rms from core's spot() about that field's d chief ray.
