@@ -433,6 +433,12 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
             "-DOPTION=--vary;2:radius;--primary-wavelength;--json" -DOUTPUT=${out}/design_primary.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"wavelengths\":\\[\\{\"primary\":true,\"um\":0\\.5875618,\"weight\":1\\.0\\}\\],.*\"rays\":24,"
             -P ${run_snell})
+  # The same from a design file (data/achromat_primary.design.json), which also asks for ray aiming.
+  add_test(NAME snell_design_file_flags
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
+            "-DOPTION=--design;${data}/achromat_primary.design.json" -DOUTPUT=${out}/design_file_flags.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"ray_aiming\":true,.*\"wavelengths\":\\[\\{\"primary\":true,\"um\":0\\.5875618,\"weight\":1\\.0\\}\\],.*\"rays\":24,"
+            -P ${run_snell})
   # A finite object and a stop behind the lens (surface 3), three weighted wavelengths, two
   # object-height fields: launched through Beam, no longer refused.
   add_test(NAME snell_design_finite_object
