@@ -14,8 +14,13 @@ find_package(embree 3 CONFIG QUIET)
 find_package(TBB CONFIG QUIET)
 find_package(CGAL 5.3 CONFIG QUIET)   # 5.3: AABB_tree::first_intersection for rays
 if(TARGET snell::geometry AND TARGET embree AND TARGET TBB::tbb AND TARGET CGAL::CGAL)
-  add_executable(intersect_bench intersect_bench.cpp intersect_baselines.cpp intersect_snell.cpp ray_sets.cpp)
-  target_link_libraries(intersect_bench PRIVATE snell::geometry embree CGAL::CGAL TBB::tbb snell_warnings)
+  # The engines and ray sets, shared by intersect_bench and the atlas's §2 (atlas_intersection.cpp).
+  add_library(snell_intersect_engines STATIC intersect_baselines.cpp intersect_snell.cpp ray_sets.cpp
+                                           triangle_methods.cpp)
+  target_include_directories(snell_intersect_engines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(snell_intersect_engines PUBLIC snell::core PRIVATE embree CGAL::CGAL snell_warnings)
+  add_executable(intersect_bench intersect_bench.cpp)
+  target_link_libraries(intersect_bench PRIVATE snell_intersect_engines snell::geometry TBB::tbb snell_warnings)
 else()
   message(STATUS "intersect_bench skipped: needs snell::geometry, Embree 3 (libembree-dev), TBB and CGAL >= 5.3")
 endif()
