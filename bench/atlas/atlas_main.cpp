@@ -22,6 +22,7 @@ struct SectionEntry {
 // One row per section, in the order of issue 7.
 constexpr SectionEntry sections[] = {
     {"refraction", refraction_section},
+    {"intersection", intersection_section},
 };
 
 constexpr const char* usage =
@@ -144,8 +145,7 @@ int atlas_main(std::span<const std::string_view> args) {
      << "moves by about ±10 % between runs; the ratios, measured in the same run, move less). "
      << "The whole run took " << format_g(total, 3) << " s. The CSV files named below are "
      << "written next to the charts (`atlas-out/atlas/`); they are not committed.\n\n"
-     << "Sections of issue 7 not yet here: §2 ray–triangle methods, §3 how much mesh a scene "
-     << "needs, and the ray–triangle rows of §4.\n\n";
+     << "Sections of issue 7 not yet here: §3 how much mesh a scene needs.\n\n";
   for (const AtlasSection& s : done) md << s.markdown << "\n";
   const std::filesystem::path atlas_md = ctx.out / "ATLAS.md";
   std::ofstream out(atlas_md);
