@@ -171,6 +171,7 @@ class TriangleEngine final : public Engine {
     double lo[3], hi[3];
     std::uint32_t first, count;  // leaf: triangles [first, first + count); interior: count 0,
                                  // children first and first + 1
+    std::uint32_t axis;          // interior: the split axis (the left child holds the lower half)
   };
 
   // Writes the subtree over order[b, e) into nodes_[at]; an interior node's children are the
@@ -210,6 +211,7 @@ class TriangleEngine final : public Engine {
     nodes_.emplace_back();
     box.first = left;
     box.count = 0;
+    box.axis = static_cast<std::uint32_t>(axis);
     nodes_[at] = box;
     build_node(tri, centre, order, left, b, mid);
     build_node(tri, centre, order, left + 1, mid, e);
@@ -241,8 +243,10 @@ class TriangleEngine final : public Engine {
       if (n.count > 0) {
         for (std::uint32_t k = n.first; k < n.first + n.count; ++k) visit(k, bound);
       } else {
-        stack[top++] = n.first + 1;
-        stack[top++] = n.first;
+        // Nearer child first (popped first), so that the bound shrinks early in first_hit.
+        const bool forward = inv[n.axis] >= 0;
+        stack[top++] = forward ? n.first + 1 : n.first;
+        stack[top++] = forward ? n.first : n.first + 1;
       }
     }
   }

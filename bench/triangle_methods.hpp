@@ -17,7 +17,7 @@
 //     an edge — but a ray exactly on an edge (U = 0) is accepted by both faces: a duplicate.
 //
 // Both are run inside the same small BVH (median split on the longest centroid axis, leaves of up
-// to 4 faces) built over the mesh's vertices rounded to the method's type: its boxes hold those
+// to 4 faces, nearer child first) built over the mesh's vertices rounded to the method's type: its boxes hold those
 // triangles exactly and the slab test in double is widened by 2γ3 (Ize 2013), so traversal only
 // prunes faces the ray misses exactly; which faces are hit is the test's decision. The ray is
 // rounded to the method's type too (float: as a float renderer would hold it); the whole test
