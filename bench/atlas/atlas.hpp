@@ -32,6 +32,7 @@ struct AtlasSection {
 };
 
 AtlasSection refraction_section(const AtlasContext& ctx);   // §1 and §4 for refraction kernels
+AtlasSection meshes_section(const AtlasContext& ctx);       // §3 how much mesh a scene needs
 
 /// The whole atlas: `[--quick] [--out DIR] [--help]`. Returns 0 when every check passed, 1 when a
 /// check failed or a file could not be written, 2 on a usage error.

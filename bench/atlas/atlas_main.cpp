@@ -22,6 +22,7 @@ struct SectionEntry {
 // One row per section, in the order of issue 7.
 constexpr SectionEntry sections[] = {
     {"refraction", refraction_section},
+    {"meshes", meshes_section},
 };
 
 constexpr const char* usage =
