@@ -119,8 +119,10 @@ double angle_between(const Vec3d& a, const Vec3d& b) {
   return std::atan2(std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z), a.x * b.x + a.y * b.y + a.z * b.z);
 }
 
-/// Traces `rays` through the scene (1 thread, refracted path only), best of `runs` timings.
-Model trace_model(Scene scene, const std::vector<SourceRay>& rays, int runs) {
+/// Traces `rays` through the scene (1 thread, refracted path only): the best of at least `runs`
+/// timings, repeated until they total `min_seconds` (a busy spell on the shared machine then
+/// has to last the whole stretch to move the best).
+Model trace_model(Scene scene, const std::vector<SourceRay>& rays, int runs, double min_seconds) {
   Model m;
   const auto build = Clock::now();
   const Tracer tracer(std::move(scene));
@@ -130,7 +132,8 @@ Model trace_model(Scene scene, const std::vector<SourceRay>& rays, int runs) {
   options.threads = 1;
   TraceResult result = tracer.trace(rays, options);  // warm-up
   m.trace_s = 1e300;
-  for (int r = 0; r < runs; ++r) {
+  const auto first = Clock::now();
+  for (int r = 0; r < runs || seconds_since(first) < min_seconds; ++r) {
     const auto start = Clock::now();
     result = tracer.trace(rays, options);
     m.trace_s = std::min(m.trace_s, seconds_since(start));
@@ -166,6 +169,7 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
   sec.title = "§3 How much mesh a scene needs";
   const int rings = ctx.quick ? 10 : 20;
   const int runs = ctx.quick ? 3 : 7;
+  const double min_seconds = ctx.quick ? 0 : 0.5;
   std::vector<double> tolerances{1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
   if (ctx.quick) tolerances = {1e-1, 1e-2, 1e-3};
 
@@ -179,7 +183,7 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
   // ---- the analytic reference ----
   Scene analytic_scene = base;
   analytic_scene.objects.push_back({"ball", glass, 0, ball});
-  Model a = trace_model(analytic_scene, rays, runs);
+  Model a = trace_model(analytic_scene, rays, runs, min_seconds);
   a.kind = "analytic";
   a.z_best = best_focus(a.lines);
   a.rms_at_ref = rms_at(a.lines, a.z_best);
@@ -224,7 +228,7 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
       const std::size_t triangles = mesh.faces.size();
       Scene s = base;
       s.objects.push_back({"ball", glass, 0, std::move(mesh)});
-      m = trace_model(std::move(s), rays, tol >= 1e-4 ? runs : std::max(1, runs / 2));
+      m = trace_model(std::move(s), rays, runs, min_seconds);
       m.kind = shaded ? "shaded" : "flat";
       m.tolerance = tol;
       m.triangles = triangles;
@@ -310,8 +314,8 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
       }
     if (by_time) {
       ChartSeries& s = c.series.emplace_back();
-      s.name = "analytic sphere's trace time";
-      s.points = {{a.trace_s * 1e3, 1}};
+      s.name = "analytic sphere (error 0, drawn on the 1e-9 line)";
+      s.points = {{a.trace_s * 1e3, kLevels[2]}};
       s.style = SeriesStyle::points;
       s.markers.push_back({"analytic sphere's trace time", a.trace_s * 1e3, 0, ChartMarker::Kind::vertical_line});
       xlo = std::min(xlo, a.trace_s * 1e3);
@@ -389,7 +393,9 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
      << "- A mesh **meets** a level when every ray arrived and its focal and RMS-spot errors are both "
      << "within it; the coarsest is the first of increasing triangle count that does.\n"
      << "- **Build** is tessellate() plus the Tracer's construction (BVH); **trace** is the best of "
-     << runs << " runs (" << std::max(1, runs / 2) << " below 1e-4 mm).\n\n"
+     << runs << " or more runs"
+     << (min_seconds > 0 ? " totalling ≥ " + format_g(min_seconds) + " s" : std::string())
+     << " (steady clock, one thread).\n\n"
      << "Analytic reference: best focus z\\* = " << format_g(a.z_best, 12) << " mm, RMS spot there "
      << format_g(a.rms_at_ref, 6) << " mm, trace " << format_g(a.trace_s * 1e3, 3) << " ms. Its paraxial "
      << "focus (meridional rays at h = ±" << format_g(kParaxialH) << " mm, axis crossing) lies at "
@@ -427,6 +433,22 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
                       : "none up to " + std::to_string(largest[k]) + " triangles");
     }
     md << md_row(row);
+  }
+  {
+    // The shaded series' slope over its last two tolerances, to say where the levels not met lie.
+    std::vector<const Model*> sh;
+    for (const Model& m : models)
+      if (m.kind == "shaded") sh.push_back(&m);
+    if (sh.size() >= 2 && !not_built.empty()) {
+      const Model &p = *sh[sh.size() - 2], &q = *sh.back();
+      const double worst_p = std::max(p.rms_err, p.focal_err), worst_q = std::max(q.rms_err, q.focal_err);
+      const double per_decade = worst_q / worst_p;
+      md << "\nWith shading normals the larger of the two errors fell ×" << format_g(per_decade, 2)
+         << " per decade of tolerance over the last two built (" << tol_name(p.tolerance) << " → "
+         << tol_name(q.tolerance) << " mm), triangles ×" << format_g(double(q.triangles) / double(p.triangles), 3)
+         << ". Extrapolated, not measured: the refused " << tol_name(not_built.front().first)
+         << " mm mesh would give about " << format_g(worst_q * per_decade, 2) << ".\n";
+    }
   }
   md << "\nShading normals gave the smaller RMS-spot error at " << shaded_better_rms << " of " << compared
      << " tolerances, the smaller exit-direction error at " << shaded_better_dir << ", and the smaller "
