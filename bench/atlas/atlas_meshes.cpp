@@ -26,6 +26,7 @@
 #include <snell/viz/chart.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -156,6 +157,23 @@ void write_text(const std::filesystem::path& p, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
+/// The 1-minute load average (/proc/loadavg), or -1.
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double l = -1;
+  in >> l;
+  return l;
+}
+
+/// The process's peak resident memory in MB (VmHWM in /proc/self/status), or -1.
+double peak_rss_mb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024;
+  return -1;
+}
+
 std::string tol_name(double t) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%.0e", t);
@@ -167,6 +185,7 @@ std::string tol_name(double t) {
 AtlasSection meshes_section(const AtlasContext& ctx) {
   AtlasSection sec;
   sec.title = "§3 How much mesh a scene needs";
+  const double load_start = load_average();
   const int rings = ctx.quick ? 10 : 20;
   const int runs = ctx.quick ? 3 : 7;
   const double min_seconds = ctx.quick ? 0 : 0.5;
@@ -371,6 +390,8 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
             " faces (" + std::to_string(compared) + " meshed, " + std::to_string(not_built.size()) + " refused, of " +
             std::to_string(tolerances.size()) + ")");
 
+  const double load_end = load_average(), peak_mb = peak_rss_mb();
+
   // ---- Markdown ----
   std::ostringstream md;
   md << "## §3 How much mesh a scene needs\n\n"
@@ -395,7 +416,10 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
      << "- **Build** is tessellate() plus the Tracer's construction (BVH); **trace** is the best of "
      << runs << " or more runs"
      << (min_seconds > 0 ? " totalling ≥ " + format_g(min_seconds) + " s" : std::string())
-     << " (steady clock, one thread).\n\n"
+     << " (steady clock, one thread). The machine's 1-minute load average was "
+     << format_g(load_start, 3) << " when the section started and " << format_g(load_end, 3)
+     << " when it ended (2 cores, shared: times are the best of many runs, but a loaded machine "
+     << "still slows them); the process's peak resident memory was " << format_g(peak_mb, 3) << " MB.\n\n"
      << "Analytic reference: best focus z\\* = " << format_g(a.z_best, 12) << " mm, RMS spot there "
      << format_g(a.rms_at_ref, 6) << " mm, trace " << format_g(a.trace_s * 1e3, 3) << " ms. Its paraxial "
      << "focus (meridional rays at h = ±" << format_g(kParaxialH) << " mm, axis crossing) lies at "
@@ -422,7 +446,8 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
                   format_g(m.rms_err, 2), format_g(m.dir_err, 2)});
   for (const auto& [tol, why] : not_built)
     md << "\nNot built at " << tol_name(tol) << " mm (over the section's cap of " << kMaxFaces
-       << " faces, set for this shared machine's memory and the run's time): `" << why << "`\n";
+       << " faces, set for this shared machine's memory and the run's time — memory grows with the "
+       << "faces, and the largest meshes built here already took the peak above): `" << why << "`\n";
   md << "\n**Coarsest mesh meeting each level** (focal and RMS-spot error both within it):\n\n"
      << md_row({"kind", "1e-3", "1e-6", "1e-9"}) << md_row({"---", "---", "---", "---"});
   for (int k = 0; k < 2; ++k) {
