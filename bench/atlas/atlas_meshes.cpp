@@ -61,6 +61,7 @@ struct Model {
   double tolerance = 0;
   std::size_t triangles = 0;
   double build_s = 0, trace_s = 0;
+  double analytic_trace_s = 0;    // the analytic sphere's, timed in the same turns
   int arrived = 0;
   double z_best = 0, rms_at_ref = 0;
   double focal_err = 0, rms_err = 0, dir_err = 0;
@@ -120,28 +121,39 @@ double angle_between(const Vec3d& a, const Vec3d& b) {
   return std::atan2(std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z), a.x * b.x + a.y * b.y + a.z * b.z);
 }
 
-/// Traces `rays` through the scene (1 thread, refracted path only): the best of at least `runs`
-/// timings, repeated until they total `min_seconds` (a busy spell on the shared machine then
-/// has to last the whole stretch to move the best).
-Model trace_model(Scene scene, const std::vector<SourceRay>& rays, int runs, double min_seconds) {
-  Model m;
-  const auto build = Clock::now();
-  const Tracer tracer(std::move(scene));
-  m.build_s = seconds_since(build);
+TraceOptions refracted_one_thread() {
   TraceOptions options;
   options.fresnel_reflections = false;
   options.threads = 1;
-  TraceResult result = tracer.trace(rays, options);  // warm-up
-  m.trace_s = 1e300;
-  const auto first = Clock::now();
-  for (int r = 0; r < runs || seconds_since(first) < min_seconds; ++r) {
-    const auto start = Clock::now();
-    result = tracer.trace(rays, options);
-    m.trace_s = std::min(m.trace_s, seconds_since(start));
-  }
-  m.lines = exit_lines(result);
+  return options;
+}
+
+/// Builds the Tracer for `scene` (m.build_s) and traces `rays` once for the accuracy figures.
+Tracer build_model(Scene scene, const std::vector<SourceRay>& rays, Model& m) {
+  const auto build = Clock::now();
+  Tracer tracer(std::move(scene));
+  m.build_s = seconds_since(build);
+  m.lines = exit_lines(tracer.trace(rays, refracted_one_thread()));
   for (const ExitLine& e : m.lines) m.arrived += e.ok;
-  return m;
+  return tracer;
+}
+
+/// Times the tracers on `rays` (1 thread, refracted path only) taking turns, one trace each per
+/// round, for at least `runs` rounds and `min_seconds`, so that a busy spell on the shared
+/// machine hits all of them alike; best[i] is tracer i's best time (s).
+void time_turns(const std::vector<const Tracer*>& tracers, const std::vector<SourceRay>& rays, int runs,
+                double min_seconds, std::vector<double>& best) {
+  const TraceOptions options = refracted_one_thread();
+  best.assign(tracers.size(), 1e300);
+  volatile std::size_t sink = 0;
+  for (const Tracer* t : tracers) sink = sink + t->trace(rays, options).segments.size();  // warm-up
+  const auto first = Clock::now();
+  for (int r = 0; r < runs || seconds_since(first) < min_seconds; ++r)
+    for (std::size_t i = 0; i < tracers.size(); ++i) {
+      const auto start = Clock::now();
+      sink = sink + tracers[i]->trace(rays, options).segments.size();
+      best[i] = std::min(best[i], seconds_since(start));
+    }
 }
 
 std::string md_row(const std::vector<std::string>& cells) {
@@ -202,7 +214,9 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
   // ---- the analytic reference ----
   Scene analytic_scene = base;
   analytic_scene.objects.push_back({"ball", glass, 0, ball});
-  Model a = trace_model(analytic_scene, rays, runs, min_seconds);
+  Model a;
+  const Tracer analytic_tracer = build_model(analytic_scene, rays, a);
+  a.trace_s = 1e300;
   a.kind = "analytic";
   a.z_best = best_focus(a.lines);
   a.rms_at_ref = rms_at(a.lines, a.z_best);
@@ -219,15 +233,17 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
     paraxial_z = l[0].ok && l[1].ok ? 0.5 * ((kR - l[0].x0 / l[0].u) + (kR - l[1].x0 / l[1].u)) : NAN;
   }
   const double paraxial_dev = std::fabs(paraxial_z - kEfl) / kEfl;
-  std::printf("  analytic ball: %d of %zu rays arrived, trace %.3f ms, best focus z* = %.12f mm, RMS there %.6e mm; "
+  std::printf("  analytic ball: %d of %zu rays arrived, best focus z* = %.12f mm, RMS there %.6e mm; "
               "paraxial focus %.12f mm (EFL %.6g, relative deviation %.2e)\n",
-              a.arrived, rays.size(), a.trace_s * 1e3, a.z_best, a.rms_at_ref, paraxial_z, kEfl, paraxial_dev);
+              a.arrived, rays.size(), a.z_best, a.rms_at_ref, paraxial_z, kEfl, paraxial_dev);
   std::fflush(stdout);
 
   // ---- the meshes ----
   std::vector<Model> models;  // flat and shaded interleaved per tolerance
   std::vector<std::pair<double, std::string>> not_built;  // over kMaxFaces
-  for (double tol : tolerances)
+  for (double tol : tolerances) {
+    std::vector<Model> pair;
+    std::vector<Tracer> pair_tracers;
     for (const bool shaded : {false, true}) {
       Model m;
       TessellationOptions t;
@@ -247,7 +263,7 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
       const std::size_t triangles = mesh.faces.size();
       Scene s = base;
       s.objects.push_back({"ball", glass, 0, std::move(mesh)});
-      m = trace_model(std::move(s), rays, runs, min_seconds);
+      pair_tracers.push_back(build_model(std::move(s), rays, m));
       m.kind = shaded ? "shaded" : "flat";
       m.tolerance = tol;
       m.triangles = triangles;
@@ -260,6 +276,18 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
         m.dir_err = m.lines[i].ok && a.lines[i].ok ? std::max(m.dir_err, angle_between(m.lines[i].d, a.lines[i].d))
                                                    : INFINITY;
       m.lines.clear();
+      pair.push_back(std::move(m));
+    }
+    // Time the analytic sphere and this tolerance's meshes in turns.
+    std::vector<const Tracer*> turn{&analytic_tracer};
+    for (const Tracer& t : pair_tracers) turn.push_back(&t);
+    std::vector<double> best;
+    time_turns(turn, rays, runs, min_seconds, best);
+    a.trace_s = std::min(a.trace_s, best[0]);
+    for (std::size_t k = 0; k < pair.size(); ++k) {
+      Model& m = pair[k];
+      m.trace_s = best[k + 1];
+      m.analytic_trace_s = best[0];
       std::printf("  %-6s tol %s mm: %9zu triangles, build %.2f s, trace %.3f ms, %d arrived, focal err %.2e, "
                   "RMS err %.2e, max exit-direction err %.2e rad\n",
                   m.kind.c_str(), tol_name(tol).c_str(), m.triangles, m.build_s, m.trace_s * 1e3, m.arrived,
@@ -267,6 +295,12 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
       std::fflush(stdout);
       models.push_back(std::move(m));
     }
+  }
+  if (a.trace_s == 1e300) {  // no mesh was built: time the analytic sphere alone
+    std::vector<double> best;
+    time_turns({&analytic_tracer}, rays, runs, min_seconds, best);
+    a.trace_s = best[0];
+  }
 
   // Coarsest mesh of each kind meeting each level: every ray arrived, focal and RMS-spot errors
   // both within it (meshes in increasing triangle count, so the first is the coarsest).
@@ -416,7 +450,9 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
      << "- **Build** is tessellate() plus the Tracer's construction (BVH); **trace** is the best of "
      << runs << " or more runs"
      << (min_seconds > 0 ? " totalling ≥ " + format_g(min_seconds) + " s" : std::string())
-     << " (steady clock, one thread). The machine's 1-minute load average was "
+     << " (steady clock, one thread), the analytic sphere and a tolerance's two meshes taking turns "
+     << "run by run, so that a busy spell hits them alike; *× analytic time* is against the analytic "
+     << "sphere's time from the same turns (its own row: the best over all of them). The machine's 1-minute load average was "
      << format_g(load_start, 3) << " when the section started and " << format_g(load_end, 3)
      << " when it ended (2 cores, shared: times are the best of many runs, but a loaded machine "
      << "still slows them); the process's peak resident memory was " << format_g(peak_mb, 3) << " MB.\n\n"
@@ -442,7 +478,7 @@ AtlasSection meshes_section(const AtlasContext& ctx) {
   for (const Model& m : models)
     md << md_row({m.kind == "flat" ? "flat facets" : "shading normals", tol_name(m.tolerance),
                   std::to_string(m.triangles), format_g(m.build_s, 2), format_g(m.trace_s * 1e3, 3),
-                  format_g(m.trace_s / a.trace_s, 3), std::to_string(m.arrived), format_g(m.focal_err, 2),
+                  format_g(m.trace_s / m.analytic_trace_s, 3), std::to_string(m.arrived), format_g(m.focal_err, 2),
                   format_g(m.rms_err, 2), format_g(m.dir_err, 2)});
   for (const auto& [tol, why] : not_built)
     md << "\nNot built at " << tol_name(tol) << " mm (over the section's cap of " << kMaxFaces
