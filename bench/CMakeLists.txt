@@ -94,10 +94,10 @@ if(TARGET snell::viz)
     set(SNELL_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data")
   endif()
   add_library(snell_atlas STATIC atlas/atlas_main.cpp atlas/atlas_refraction.cpp
-                                atlas/atlas_intersection.cpp)
+                                atlas/atlas_intersection.cpp atlas/atlas_meshes.cpp)
   target_include_directories(snell_atlas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/atlas
                                          PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(snell_atlas PUBLIC snell::core PRIVATE snell::viz nlohmann_json::nlohmann_json snell_warnings)
+  target_link_libraries(snell_atlas PUBLIC snell::core PRIVATE snell::geometry snell::viz nlohmann_json::nlohmann_json snell_warnings)
   target_compile_definitions(snell_atlas PRIVATE SNELL_SHARED_DATA="${SNELL_SHARED_DATA}")
   # §2 (ray–triangle methods) needs the Embree/CGAL engines; without them it reports itself skipped.
   if(TARGET snell_intersect_engines)

@@ -23,6 +23,7 @@ struct SectionEntry {
 constexpr SectionEntry sections[] = {
     {"refraction", refraction_section},
     {"intersection", intersection_section},
+    {"meshes", meshes_section},
 };
 
 constexpr const char* usage =
@@ -144,8 +145,7 @@ int atlas_main(std::span<const std::string_view> args) {
      << ") on " << utc_now() << ", " << cpu_model() << ", a shared 2-core machine (throughput "
      << "moves by about ±10 % between runs; the ratios, measured in the same run, move less). "
      << "The whole run took " << format_g(total, 3) << " s. The CSV files named below are "
-     << "written next to the charts (`atlas-out/atlas/`); they are not committed.\n\n"
-     << "Sections of issue 7 not yet here: §3 how much mesh a scene needs.\n\n";
+     << "written next to the charts (`atlas-out/atlas/`); they are not committed.\n\n";
   for (const AtlasSection& s : done) md << s.markdown << "\n";
   const std::filesystem::path atlas_md = ctx.out / "ATLAS.md";
   std::ofstream out(atlas_md);
