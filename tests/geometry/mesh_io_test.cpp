@@ -326,6 +326,28 @@ TEST_F(MeshIo, OffFaceWithANegativeOrTooLargeVertexCount) {
   expect_message(read_error(big), big, "line 6: face 0: expected a vertex count and that many vertex indices");
 }
 
+// Found by fuzz_mesh_off (docs/RELIABILITY.md, finding 4): OpenMesh's OFF reader grew a vector
+// up to the allocation limit on faces with no vertices or indices past the vertex count. The
+// fuzzer's reproducer, as it was, and the two faults alone: snell's scan refuses them first.
+TEST_F(MeshIo, OffFaceWithTooFewVerticesOrAnIndexPastTheVertexCount) {
+  // Base64 T0ZGCjIgOCAwCjEgMCAwCi0xIDAgMAowIDEgMAow... of docs/RELIABILITY.md, decoded.
+  using namespace std::string_literals;
+  const std::string reproducer =
+      "OFF\n2 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n3 0 2 4\n3 2 1 4\n3 1 3 4\n"
+      "3 3 0 4\n\n2 2 5\xfc" "(\0\0 1\n3 3 5 0\n 1 5 3\n3 3 5 0\n"s;
+  ASSERT_EQ(reproducer.size(), 117u);
+  const std::string fuzz = write("fuzz_oom.off", reproducer);
+  expect_message(read_error(fuzz), fuzz, "line 5: face 0 has 0 vertices; a face needs at least 3");
+  const std::string zero = write("zero.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0\n");
+  expect_message(read_error(zero), zero, "line 6: face 0 has 0 vertices; a face needs at least 3");
+  const std::string two = write("two.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n");
+  expect_message(read_error(two), two, "line 6: face 0 has 2 vertices; a face needs at least 3");
+  const std::string past = write("past.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 3\n");
+  expect_message(read_error(past), past, "line 7: face 1 refers to vertex 3 but there are 3 vertices");
+  const std::string word = write("word.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 one 2\n");
+  expect_message(read_error(word), word, "line 6: face 0: vertex index 'one' is not a non-negative integer");
+}
+
 // Found by fuzz_mesh_ply: OpenMesh read a version that is not a number and hung.
 TEST_F(MeshIo, PlyVersionOtherThanOneZero) {
   const std::string ply = write("bad_version.ply",

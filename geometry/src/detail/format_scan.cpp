@@ -541,6 +541,24 @@ ScanResult scan_off(std::string_view data) {
       fail(at_line(lines.number()) + "face " + std::to_string(i) +
            ": expected a vertex count and that many vertex indices");
     }
+    // OpenMesh's OFF reader also grows a vector without bound on a face with fewer than 3 corners
+    // or an index past the vertex count (found by fuzz_mesh_off): both are refused here, before
+    // OpenMesh sees the file.
+    if (corners < 3) {
+      fail(at_line(lines.number()) + "face " + std::to_string(i) + " has " +
+           std::to_string(corners) + " vertices; a face needs at least 3");
+    }
+    for (std::uint64_t k = 1; k <= corners; ++k) {
+      std::uint64_t index = 0;
+      if (!parse_uint(tok[k], index)) {
+        fail(at_line(lines.number()) + "face " + std::to_string(i) + ": vertex index " +
+             quoted(tok[k]) + " is not a non-negative integer");
+      }
+      if (index >= nv) {
+        fail(at_line(lines.number()) + "face " + std::to_string(i) + " refers to vertex " +
+             std::to_string(index) + " but there are " + std::to_string(nv) + " vertices");
+      }
+    }
   }
   return r;
 }
