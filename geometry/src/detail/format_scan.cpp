@@ -462,8 +462,18 @@ ScanResult scan_obj(std::string_view data) {
   r.coordinates = "decimal";
   LineReader lines(data);
   std::string_view line;
+  std::size_t faces = 0;
   while (lines.next(line)) {
     const auto tok = split(line);
+    // OpenMesh's OBJ reader drops a face of fewer than 3 vertices without a word: refused here.
+    if (!tok.empty() && tok[0] == "f") {
+      if (tok.size() < 4) {
+        fail(at_line(lines.number()) + "face " + std::to_string(faces) + " has " +
+             std::to_string(tok.size() - 1) + " vertices; a face needs at least 3");
+      }
+      ++faces;
+      continue;
+    }
     if (tok.empty() || tok[0] != "v") continue;
     const std::size_t index = r.vertices.size();
     r.vertices.push_back(three_coordinates(tok, 1, lines.number(), "vertex " + std::to_string(index)));
