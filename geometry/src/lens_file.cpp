@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace snell {
 namespace {
@@ -149,6 +150,9 @@ LensFile read_neutral_lens(const std::string& path) {
     const auto found = medium.is_string() ? media.find(medium.get<std::string>()) : media.end();
     if (found == media.end()) fail(path, where + ".medium_after " + medium.dump() + " is not AIR or a listed glass");
     surface.medium_after = found->second;
+    if (found->first != "AIR" && !(surface.thickness > 0))
+      fail(path, where + ".thickness_mm " + s.at("thickness_mm").dump() + " inside " + medium.dump() +
+                     " is not positive (a glass between two surfaces needs a positive thickness)");
     file.lens.surfaces.push_back(surface);
   }
   if (file.stop_surface < 1 || file.stop_surface > static_cast<int>(surfaces.size()))
@@ -180,6 +184,23 @@ std::vector<SceneObject> lens_solids(const LensFile& file) {
       shape.back = {b.curvature, b.conic};
       shape.thickness = s.thickness;
       shape.semi_diameter = std::max(s.semi_diameter, b.semi_diameter);
+      // Surfaces that cross before the edge: the thickness at the semi-diameter is the axial one
+      // plus the back's sag minus the front's. AnalyticSolid also samples the radii inside.
+      if (shape.thickness > 0 && shape.semi_diameter > 0) {
+        const double h = shape.semi_diameter, rho = h * h;
+        auto sag = [rho](const LensSurface& c) {
+          const double under = 1 - (1 + c.conic) * c.curvature * c.curvature * rho;
+          return under >= 0 ? c.curvature * rho / (1 + std::sqrt(under)) : std::nan("");
+        };
+        const double edge = s.thickness + sag(shape.back) - sag(shape.front);
+        if (std::isfinite(edge) && !(edge > 0)) {
+          std::ostringstream os;
+          os.precision(6);
+          os << "surfaces " << i + 1 << " and " << i + 2 << " cross: the edge thickness at height "
+             << h << " mm (the semi-diameter) is " << edge << " mm";
+          refuse(i, os.str());
+        }
+      }
       RigidTransform at;
       at.translation = {0, 0, z};
       const std::string name = "element " + std::to_string(out.size() + 1);

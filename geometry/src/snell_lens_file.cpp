@@ -264,6 +264,9 @@ SnellLens read(const std::string& path) {
       }
       s.thickness = r.number(l, l.tokens[c + 1], where + " thickness");
       s.medium_after = medium_token(r, l, l.tokens[c + 2], glasses);
+      if (const std::string m = lower(l.tokens[c + 2]); m != "air" && m != "vacuum" && !(s.thickness > 0))
+        r.fail(l, where + ": thickness " + l.tokens[c + 1] + " inside '" + l.tokens[c + 2] +
+                      "' is not positive (a glass between two surfaces needs a positive thickness)");
       if (columns > 3) {
         s.semi_diameter = r.number(l, l.tokens[c + 3], where + " semi-diameter");
         if (s.semi_diameter < 0) r.fail(l, where + ": semi-diameter " + l.tokens[c + 3] + " is negative (0 is unlimited)");

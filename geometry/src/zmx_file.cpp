@@ -389,6 +389,10 @@ ZmxLens read(const std::string& path) {
     out.conic = s.conic;
     out.thickness = *s.thickness;
     out.medium_after = s.medium ? *s.medium : air();
+    if (s.medium && s.medium->name() != air().name() && !(out.thickness > 0))
+      r.fail_at(s.thickness_line, "DISZ " + format_number(out.thickness) + " on SURF " + std::to_string(i) +
+                                      " inside glass '" + s.medium->name() +
+                                      "' is not positive (a glass between two surfaces needs a positive thickness)");
     out.semi_diameter = s.semi_diameter;
     // EVENASPH: PARM 2 … 8 are the coefficients of r⁴ … r¹⁶ (SequentialSurface::aspheric,
     // A4 … A16); PARM 1, an r² term, duplicates the curvature and is refused unless 0.

@@ -163,4 +163,19 @@ TEST(LensSolids, RefusesWhatALensShapeCannotBe) {
   snell::LensFile asphere = two_singlets();
   asphere.lens.surfaces[3].aspheric = {1e-6};
   EXPECT_EQ(message(asphere), "two: surface 4: aspheric terms do not make a LensShape solid");
+  // Surfaces that cross before the edge (issue 8 §3): R = ±20 mm, 1 mm thick, out to 12 mm, where
+  // each sag is 4 mm: the edge is 1 − 4 − 4 = −7 mm thick. Both surfaces and the height named.
+  snell::LensFile crossing = two_singlets();
+  crossing.lens.surfaces[0].curvature = 0.05;
+  crossing.lens.surfaces[1].curvature = -0.05;
+  crossing.lens.surfaces[1].conic = 0;
+  crossing.lens.surfaces[0].thickness = 1;
+  EXPECT_EQ(message(crossing),
+            "two: surface 1: surfaces 1 and 2 cross: the edge thickness at height 12 mm (the "
+            "semi-diameter) is -7 mm");
+  // A negative axial thickness is refused by the solid, under the singlet's surface.
+  snell::LensFile negative = two_singlets();
+  negative.lens.surfaces[2].thickness = -2;
+  EXPECT_NE(message(negative).find("two: surface 3: element 2: AnalyticSolid: lens thickness"), std::string::npos)
+      << message(negative);
 }
