@@ -18,7 +18,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
@@ -615,6 +617,20 @@ TriangleMesh read_mesh_file(const Node& n) {
     std::ostringstream os;
     os << path.string() << ": does not bound a solid (closed, manifold, no degenerate or "
        << "intersecting faces): " << r;
+    // The first edge (by vertex index) that is not shared by exactly two faces, named as the
+    // Tracer names it.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (const auto& f : m.faces)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = f[k], b = f[(k + 1) % 3];
+        if (a != b) ++uses[{std::min(a, b), std::max(a, b)}];
+      }
+    for (const auto& [edge, count] : uses)
+      if (count != 2) {
+        os << "; edge (" << edge.first << ", " << edge.second << ") is shared by " << count
+           << " face(s), not 2";
+        break;
+      }
     n.fail(os.str());
   }
   return m;
