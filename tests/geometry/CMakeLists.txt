@@ -26,3 +26,6 @@ target_compile_definitions(zmx_file_test PRIVATE SNELL_ZMX_TEST_DATA="${CMAKE_CU
 snell_add_test(snell_lens_file_test SOURCES snell_lens_file_test.cpp LIBS snell::geometry nlohmann_json::nlohmann_json)
 target_compile_definitions(snell_lens_file_test PRIVATE SNELL_LENS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SNELL_BENCH_DATA="${PROJECT_SOURCE_DIR}/bench/data")
+# The bad-input catalogue of issue 8 §3 (docs/RELIABILITY.md): every reader, one row per bad file.
+snell_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS snell::geometry)
+target_compile_definitions(bad_input_test PRIVATE SNELL_GEOMETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
