@@ -8,6 +8,8 @@ add_executable(jsonl_check jsonl_check.cpp)
 target_link_libraries(jsonl_check PRIVATE snell_cli_jsonl nlohmann_json::nlohmann_json snell_warnings)
 
 set(run_snell ${CMAKE_CURRENT_SOURCE_DIR}/run_snell.cmake)
+# A bad input file leaves the outputs a command was asked to write untouched (issue 8 §3).
+set(untouched_output ${CMAKE_CURRENT_SOURCE_DIR}/untouched_output.cmake)
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 
@@ -27,6 +29,13 @@ add_test(NAME snell_refract_decimal
           -DINPUT=${data}/refract_small.jsonl -DOUTPUT=${out}/refract_decimal.out.jsonl
           -DEXPECT_RC=1 "-DSTDOUT_REGEX=^{\"tir\": false, \"t\": \\[0, 0, -1\\], \"cos_t\": 1, \"Rs\": 0.25,"
           -P ${run_snell})
+
+# A NaN, infinite or zero-length direction in a batch is answered by an error line in its place;
+# the other answers are byte-identical to those of the batch without it (issue 8 §4).
+add_test(NAME snell_refract_bad_rays_disturb_no_other
+  COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=refract
+          -DINPUT=${data}/refract_isolation.jsonl -DOUTPUT=${out}/refract_isolation "-DBAD_LINES=3;5;7"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_isolation.cmake)
 
 # The first 2,000 oracle cases: the TIR decision agrees on every line; the oracle's extra fields
 # ("kind", "tir", "t", ...) are ignored by snell refract, so every line is answered (status 0).
@@ -80,6 +89,14 @@ if(TARGET snell::viz)
             "-DOPTION=--camera-png;${out}/trace_prism_camera.png"
             -DOUTPUT=${out}/trace_prism_camera.out.txt -DEXPECT_RC=2
             "-DSTDERR_REGEX=prism: --camera-png: the scene has no camera" -P ${run_snell})
+  # A bad scene file (unknown material): exit status non-zero, the existing outputs untouched.
+  # (Not run in a build without viz.)
+  add_test(NAME snell_trace_bad_file_leaves_output
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=trace -DARG=${data}/bad_unknown_material.json
+            "-DOPTION=--png;${out}/untouched/existing.png;--vtp;${out}/untouched/existing.vtp"
+            "-DEXISTING=${out}/untouched/existing.png;${out}/untouched/existing.vtp"
+            -DOUTPUT=${out}/trace_bad_file.txt "-DSTDERR_REGEX=bad_unknown_material.json:1: .*unknown material 'unobtainium'"
+            -P ${untouched_output})
   add_test(NAME snell_trace_missing_scene
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=trace -DARG=${data}/no_such_scene.json
             -DOUTPUT=${out}/trace_missing.out.txt -DEXPECT_RC=2
@@ -132,6 +149,10 @@ if(TARGET snell::geometry)
             -DREFERENCE=${data}/intersect_small.expected.jsonl
             -P ${run_snell})
 
+  add_test(NAME snell_intersect_bad_rays_disturb_no_other
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=intersect -DARG=${octahedron}
+            -DINPUT=${data}/intersect_isolation.jsonl -DOUTPUT=${out}/intersect_isolation "-DBAD_LINES=3;5;7"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_isolation.cmake)
   add_test(NAME snell_intersect_all
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=intersect -DARG=${octahedron}
             -DOPTION=--all
@@ -245,6 +266,13 @@ if(SNELL_BUILD_GEOMETRY)
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${singlet}
             "-DOPTION=--write-lens;${out}/no_such_dir/singlet.lens" -DOUTPUT=${out}/lens_write_lens_unwritable.txt
             -DEXPECT_RC=1 "-DSTDERR_REGEX=no_such_dir/singlet.lens: cannot write" -P ${run_snell})
+  # A bad lens file: exit status non-zero, the existing --write-lens target byte-identical.
+  add_test(NAME snell_lens_bad_file_leaves_output
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${data}/bad_negative_thickness.lens
+            "-DOPTION=--write-lens;${out}/untouched/existing.lens" "-DEXISTING=${out}/untouched/existing.lens"
+            -DOUTPUT=${out}/lens_bad_file.txt
+            "-DSTDERR_REGEX=bad_negative_thickness.lens:9: surface 1: thickness -3.6 inside 'N-BK7' is not positive"
+            -P ${untouched_output})
   add_test(NAME snell_lens_lens_error
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${out}/no_such_lens.lens
             -DOUTPUT=${out}/lens_lens_error.txt -DEXPECT_RC=2 "-DSTDERR_REGEX=no_such_lens.lens: cannot read" -P ${run_snell})
@@ -392,6 +420,14 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
             "-DOPTION=--design;${data}/bad_key.design.json" -DOUTPUT=${out}/design_file_bad_key.txt -DEXPECT_RC=2
             "-DSTDERR_REGEX=bad_key.design.json: \"varry\": unknown key" -P ${run_snell})
+  # A bad lens file: exit status non-zero, the existing --out targets untouched. (Not run in a
+  # build without design.)
+  add_test(NAME snell_design_bad_file_leaves_output
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/bad_negative_thickness.lens
+            "-DOPTION=--vary;2:conic;--out;${out}/untouched/existing_design"
+            "-DEXISTING=${out}/untouched/existing_design.lens;${out}/untouched/existing_design.zmx"
+            -DOUTPUT=${out}/design_bad_file.txt "-DSTDERR_REGEX=bad_negative_thickness.lens:9: "
+            -P ${untouched_output})
   add_test(NAME snell_design_missing_file
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/no_such_lens.lens
             "-DOPTION=--vary;1:conic" -DOUTPUT=${out}/design_missing.txt -DEXPECT_RC=2
