@@ -16,6 +16,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -316,6 +319,79 @@ TEST(Tracer, ABadRayIsReportedAndDisturbsNoOther) {
   ASSERT_EQ(m.rays[4].count, g.rays[1].count);
   for (std::uint32_t i = 0; i < g.rays[1].count; ++i)
     EXPECT_EQ(m.segments[m.rays[4].first + i].end, g.segments[g.rays[1].first + i].end);
+}
+
+// Issue 8 §4: bad rays (NaN, infinite or zero-length directions, a NaN origin) scattered through a
+// batch of 600 are refused each for itself, and every other ray's tree is bit for bit the tree it
+// has in the batch without them, with 1 thread and with 2 (the parents and ray indices compared
+// relative to the tree's and the batch's positions, the doubles by their bits).
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const snell::Vec3d& a, const snell::Vec3d& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
+
+TEST(Tracer, BadRaysInABatchLeaveEveryOtherTreeBitIdenticalWithOneAndTwoThreads) {
+  snell::Scene scene;
+  scene.objects.push_back(mesh_object("ball", glass, snell::icosphere(3, 1.0)));
+  scene.objects.push_back(mesh_object("tank", water, snell::box({-2, -2, -2}, {2, 2, 2}), -1));
+  const snell::Tracer tracer(scene);
+  std::vector<snell::SourceRay> clean;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 600; ++i) clean.push_back({{u(rng), u(rng), -1.9}, {u(rng) * 0.3, u(rng) * 0.3, 1}});
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const std::vector<snell::SourceRay> bad{{{0, 0, -1.9}, {nan, 0, 1}},
+                                          {{0, 0, -1.9}, {0, 0, 0}},
+                                          {{0, 0, -1.9}, {0, inf, 1}},
+                                          {{nan, 0, -1.9}, {0, 0, 1}}};
+  std::vector<snell::SourceRay> mixed;
+  std::vector<std::size_t> clean_index;  // of each mixed ray; SIZE_MAX for a bad one
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    if (i % 97 == 0) {
+      mixed.push_back(bad[(i / 97) % bad.size()]);
+      clean_index.push_back(SIZE_MAX);
+    }
+    mixed.push_back(clean[i]);
+    clean_index.push_back(i);
+  }
+  snell::TraceOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const snell::TraceResult reference = tracer.trace(clean, one);
+  ASSERT_EQ(reference.stats.refused, 0u);
+  for (const snell::TraceOptions& options : {one, two}) {
+    const snell::TraceResult m = tracer.trace(mixed, options);
+    EXPECT_EQ(m.stats.refused, 7u) << "threads " << options.threads;
+    EXPECT_EQ(m.stats.segments, reference.stats.segments);
+    EXPECT_TRUE(same_bits(m.stats.escaped_weight, reference.stats.escaped_weight));
+    for (std::size_t k = 0; k < mixed.size(); ++k) {
+      const snell::RayRecord& got = m.rays[k];
+      if (clean_index[k] == SIZE_MAX) {
+        EXPECT_FALSE(got.error.empty()) << "ray " << k;
+        EXPECT_NE(got.error.find("ray " + std::to_string(k) + ": "), std::string::npos) << got.error;
+        EXPECT_EQ(got.count, 0u);
+        continue;
+      }
+      const std::size_t c = clean_index[k];
+      const snell::RayRecord& want = reference.rays[c];
+      ASSERT_TRUE(got.error.empty()) << got.error;
+      ASSERT_EQ(got.count, want.count) << "ray " << k << ", threads " << options.threads;
+      for (std::uint32_t j = 0; j < want.count; ++j) {
+        const snell::Segment& a = m.segments[got.first + j];
+        const snell::Segment& b = reference.segments[want.first + j];
+        const auto relative = [](std::int32_t parent, std::uint32_t first) {
+          return parent < 0 ? -1 : parent - static_cast<std::int32_t>(first);
+        };
+        ASSERT_TRUE(same_bits(a.start, b.start) && same_bits(a.end, b.end) &&
+                    same_bits(a.direction, b.direction) && same_bits(a.weight, b.weight) &&
+                    same_bits(a.wavelength_um, b.wavelength_um) && a.medium == b.medium &&
+                    relative(a.parent, got.first) == relative(b.parent, want.first) &&
+                    a.hit_object == b.hit_object && a.ray == k && b.ray == c && a.depth == b.depth &&
+                    a.how_started == b.how_started && a.how_ended == b.how_ended)
+            << "ray " << k << " segment " << j << ", threads " << options.threads;
+      }
+    }
+  }
 }
 
 TEST(Tracer, WavelengthOutsideAMediumIsRefusedForThatRay) {
