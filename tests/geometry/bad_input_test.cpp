@@ -159,7 +159,7 @@ std::vector<Case> catalogue() {
       {"PlyAsciiWordForANumber", "word.ply", ply_header("ascii", 3, 1) + "0 0 0\n1 one 0\n0 1 0\n3 0 1 2\n",
        Reader::Mesh, {"line 11: 'one' is not a number (vertex 1, property y)"}},
       {"PlyAsciiNegativeIndex", "negative.ply", ply_header("ascii", 3, 1) + tet3 + "3 0 -1 2\n", Reader::Mesh,
-       {"face 0", "-1"}},  // see PlyAsciiNegativeIndex in RELIABILITY.md
+       {"face 0 refers to vertex -1 but there are 3 vertices"}},
       {"PlyAsciiAbsurdVertexCount", "huge_v.ply", ply_header("ascii", 1000000000000ull, 1) + tet3,
        Reader::Mesh, {"the header claims 1000000000000 vertices"}},
       // PLY, binary
