@@ -180,10 +180,12 @@ std::vector<Case> catalogue() {
       {"ObjInfiniteCoordinate", "inf.obj", "v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n", Reader::Mesh,
        {"vertex 2 has a non-finite coordinate"}},
       {"ObjIndexZero", "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", Reader::Mesh,
-       {"face 0 refers to vertex -1 (OBJ index 0) but there are 3 vertices"}},
+       {"line 4: face 0: OBJ index 0 (indices count from 1, or back from -1)"}},
       {"ObjRelativeIndexBeforeTheFirstVertex", "relative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -5 1 2\n",
        Reader::Mesh,
-       {"face 0 refers to vertex -2", "but there are 3 vertices"}},
+       {"line 4: face 0: relative index -5 reaches before the first vertex (3 vertices so far)"}},
+      {"ObjFaceReferenceNotAnInteger", "word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x/1\n", Reader::Mesh,
+       {"line 4: face 0: vertex reference 'x/1' does not start with an integer index"}},
       {"ObjFaceOfTwoVertices", "two.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", Reader::Mesh,
        {"line 4: face 0 has 2 vertices; a face needs at least 3"}},
       // STL, ASCII
@@ -321,12 +323,14 @@ TEST_P(BadInput, IsRefusedNamingTheFileTheElementAndTheFault) {
   // Refused fast: the absurd counts are compared with the file's size before anything is allocated.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
   RecordProperty("message", message);  // --gtest_output=json lists them (RELIABILITY.md's table)
-  if (c.reader != Reader::Solids) EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
+  if (c.reader != Reader::Solids) {
+    EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
+  }
   for (const std::string& part : c.parts) EXPECT_NE(message.find(part), std::string::npos) << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::ValuesIn(catalogue()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.id; });
+                         [](const ::testing::TestParamInfo<Case>& row) { return row.param.id; });
 
 // Units may be left out of a .lens and a .zmx file (LENS_FILES.md: millimetres, Zemax's default
 // too); the neutral JSON requires them (LensJsonUnitsMissing above).

@@ -466,10 +466,28 @@ ScanResult scan_obj(std::string_view data) {
   while (lines.next(line)) {
     const auto tok = split(line);
     // OpenMesh's OBJ reader drops a face of fewer than 3 vertices without a word: refused here.
+    // Its references are "v", "v/vt", "v//vn" or "v/vt/vn"; v counts from 1, or back from -1 (the
+    // last vertex so far). 0 and a relative index before the first vertex are refused here, where
+    // the index as written is known (OpenMesh's reader resolves it first).
     if (!tok.empty() && tok[0] == "f") {
-      if (tok.size() < 4) {
+      std::size_t corners = 0;
+      for (std::size_t k = 1; k < tok.size() && tok[k].front() != '#'; ++k, ++corners) {
+        const std::string_view ref = tok[k].substr(0, tok[k].find('/'));
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(ref.data(), ref.data() + ref.size(), v);
+        const std::string where = at_line(lines.number()) + "face " + std::to_string(faces) + ": ";
+        if (ref.empty() || ec != std::errc{} || end != ref.data() + ref.size()) {
+          fail(where + "vertex reference " + quoted(tok[k]) + " does not start with an integer index");
+        }
+        if (v == 0) fail(where + "OBJ index 0 (indices count from 1, or back from -1)");
+        if (v < 0 && static_cast<unsigned long long>(-(v + 1)) >= r.vertices.size()) {
+          fail(where + "relative index " + std::to_string(v) + " reaches before the first vertex (" +
+               std::to_string(r.vertices.size()) + " vertices so far)");
+        }
+      }
+      if (corners < 3) {
         fail(at_line(lines.number()) + "face " + std::to_string(faces) + " has " +
-             std::to_string(tok.size() - 1) + " vertices; a face needs at least 3");
+             std::to_string(corners) + " vertices; a face needs at least 3");
       }
       ++faces;
       continue;
