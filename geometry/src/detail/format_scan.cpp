@@ -462,8 +462,36 @@ ScanResult scan_obj(std::string_view data) {
   r.coordinates = "decimal";
   LineReader lines(data);
   std::string_view line;
+  std::size_t faces = 0;
   while (lines.next(line)) {
     const auto tok = split(line);
+    // OpenMesh's OBJ reader drops a face of fewer than 3 vertices without a word: refused here.
+    // Its references are "v", "v/vt", "v//vn" or "v/vt/vn"; v counts from 1, or back from -1 (the
+    // last vertex so far). 0 and a relative index before the first vertex are refused here, where
+    // the index as written is known (OpenMesh's reader resolves it first).
+    if (!tok.empty() && tok[0] == "f") {
+      std::size_t corners = 0;
+      for (std::size_t k = 1; k < tok.size() && tok[k].front() != '#'; ++k, ++corners) {
+        const std::string_view ref = tok[k].substr(0, tok[k].find('/'));
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(ref.data(), ref.data() + ref.size(), v);
+        const std::string where = at_line(lines.number()) + "face " + std::to_string(faces) + ": ";
+        if (ref.empty() || ec != std::errc{} || end != ref.data() + ref.size()) {
+          fail(where + "vertex reference " + quoted(tok[k]) + " does not start with an integer index");
+        }
+        if (v == 0) fail(where + "OBJ index 0 (indices count from 1, or back from -1)");
+        if (v < 0 && static_cast<unsigned long long>(-(v + 1)) >= r.vertices.size()) {
+          fail(where + "relative index " + std::to_string(v) + " reaches before the first vertex (" +
+               std::to_string(r.vertices.size()) + " vertices so far)");
+        }
+      }
+      if (corners < 3) {
+        fail(at_line(lines.number()) + "face " + std::to_string(faces) + " has " +
+             std::to_string(corners) + " vertices; a face needs at least 3");
+      }
+      ++faces;
+      continue;
+    }
     if (tok.empty() || tok[0] != "v") continue;
     const std::size_t index = r.vertices.size();
     r.vertices.push_back(three_coordinates(tok, 1, lines.number(), "vertex " + std::to_string(index)));
@@ -540,6 +568,24 @@ ScanResult scan_off(std::string_view data) {
     if (tok.empty() || !parse_uint(tok[0], corners) || corners >= tok.size()) {
       fail(at_line(lines.number()) + "face " + std::to_string(i) +
            ": expected a vertex count and that many vertex indices");
+    }
+    // OpenMesh's OFF reader also grows a vector without bound on a face with fewer than 3 corners
+    // or an index past the vertex count (found by fuzz_mesh_off): both are refused here, before
+    // OpenMesh sees the file.
+    if (corners < 3) {
+      fail(at_line(lines.number()) + "face " + std::to_string(i) + " has " +
+           std::to_string(corners) + " vertices; a face needs at least 3");
+    }
+    for (std::uint64_t k = 1; k <= corners; ++k) {
+      std::uint64_t index = 0;
+      if (!parse_uint(tok[k], index)) {
+        fail(at_line(lines.number()) + "face " + std::to_string(i) + ": vertex index " +
+             quoted(tok[k]) + " is not a non-negative integer");
+      }
+      if (index >= nv) {
+        fail(at_line(lines.number()) + "face " + std::to_string(i) + " refers to vertex " +
+             std::to_string(index) + " but there are " + std::to_string(nv) + " vertices");
+      }
     }
   }
   return r;
