@@ -28,6 +28,7 @@ snell_add_library(geometry
     src/mesh_check.cpp           # CGAL (the slow one to compile)
     src/mesh_io.cpp              # OpenMesh readers, snell's writers
     src/detail/format_scan.cpp   # snell's own pass over PLY/OBJ/OFF/STL: counts, exact coordinates
+    src/detail/atomic_file.cpp   # temporary file + rename for the lens writers
     src/mesh_repair.cpp          # CGAL
     src/box.cpp
     src/cylinder.cpp

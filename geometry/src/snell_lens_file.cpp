@@ -4,6 +4,7 @@
 // lines (any order, each keyword at most once, `glass` any number of times), then, from `object`
 // on, the surface table up to `image`, after which only comments may follow. What only the whole
 // file shows (a missing aperture, wavelength, field) is checked at the end.
+#include "detail/atomic_file.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/snell_lens_file.hpp>
@@ -589,32 +590,7 @@ std::string format_snell_lens(const SnellLens& z) {
 
 void write_snell_lens(const SnellLens& lens, const std::string& path) {
   const std::string text = format_snell_lens(lens);
-  auto fail = [&](const std::string& what) { throw InvalidInput(path + ": cannot write: " + what); };
-  std::string tmp = path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail(std::strerror(errno));
-  ::fchmod(fd, 0644);  // mkstemp creates 0600; a lens file is an ordinary document
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string e = std::strerror(errno);
-      ::close(fd), std::remove(tmp.c_str());
-      fail(e);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string e = std::strerror(errno);
-    std::remove(tmp.c_str());
-    fail(e);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string e = std::strerror(errno);
-    std::remove(tmp.c_str());
-    fail(e);
-  }
+  detail::write_text_atomically(text, path);
 }
 
 void write_snell_lens(const LensFile& file, const std::string& path) {

@@ -5,6 +5,7 @@
 // cannot change the geometry or the indices), or refused with its line. A second step checks what
 // only the whole file shows (the surface sequence, the aperture, wavelengths, fields) and builds
 // the LensFile.
+#include "detail/atomic_file.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/zmx_file.hpp>
@@ -547,34 +548,6 @@ std::string glas_line(const Medium& m, const std::string& who, const std::string
   return "GLAS " + name + " 0 0 0 0 0 0 0 0 0 0";
 }
 
-void write_atomically(const std::string& text, const std::string& path) {
-  auto fail = [&](const std::string& what) { throw InvalidInput(path + ": cannot write: " + what); };
-  std::string tmp = path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail(std::strerror(errno));
-  ::fchmod(fd, 0644);  // mkstemp creates 0600; a lens file is an ordinary document
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string e = std::strerror(errno);
-      ::close(fd), std::remove(tmp.c_str());
-      fail(e);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string e = std::strerror(errno);
-    std::remove(tmp.c_str());
-    fail(e);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string e = std::strerror(errno);
-    std::remove(tmp.c_str());
-    fail(e);
-  }
-}
 
 }  // namespace
 
@@ -658,7 +631,7 @@ std::string format_zmx(const ZmxLens& z) {
   return out;
 }
 
-void write_zmx(const ZmxLens& lens, const std::string& path) { write_atomically(format_zmx(lens), path); }
+void write_zmx(const ZmxLens& lens, const std::string& path) { detail::write_text_atomically(format_zmx(lens), path); }
 
 void write_zmx(const LensFile& file, const std::string& path) {
   ZmxLens z;
