@@ -66,5 +66,9 @@ double best_throughput(F&& batch, std::size_t items, int runs, double min_second
 std::string format_rate(double per_second);
 /// A number in the shortest of %.3g style that reads well in a table ("0", "1", "2.3e+08").
 std::string format_g(double x, int digits = 3);
+/// One Markdown table row: "| a | b |\n".
+std::string md_row(const std::vector<std::string>& cells);
+/// Writes a whole text file (a CSV table); throws std::runtime_error naming it when it cannot.
+void write_text(const std::filesystem::path& p, const std::string& text);
 
 }  // namespace snell::atlas

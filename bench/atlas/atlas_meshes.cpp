@@ -156,19 +156,6 @@ void time_turns(const std::vector<const Tracer*>& tracers, const std::vector<Sou
     }
 }
 
-std::string md_row(const std::vector<std::string>& cells) {
-  std::string s = "|";
-  for (const auto& c : cells) s += " " + c + " |";
-  return s + "\n";
-}
-
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
-
 /// The 1-minute load average (/proc/loadavg), or -1.
 double load_average() {
   std::ifstream in("/proc/loadavg");

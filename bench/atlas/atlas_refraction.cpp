@@ -135,20 +135,7 @@ double critical_distance(const OracleCase& c) {
   return double(theta_i - theta_c);
 }
 
-std::string md_row(const std::vector<std::string>& cells) {
-  std::string s = "|";
-  for (const auto& c : cells) s += " " + c + " |";
-  return s + "\n";
-}
-
 std::string err_cell(double e) { return e == kCeiling ? "2^54 (non-finite or ≥ 2)" : format_g(e, 3); }
-
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
 
 }  // namespace
 
