@@ -524,6 +524,7 @@ int design_main(Args command_line) {
   if (field_deg) {
     problem.merit.fields = {{Field::angle(*field_deg), 1}};
   } else if (!file.fields.empty()) {
+    problem.merit.fields.clear();  // the default is one on-axis field
     for (const Field& f : file.fields) problem.merit.fields.push_back({f, 1});
   } else {
     problem.merit.fields = {{std::isfinite(file.lens.object_distance) ? Field::object_height(0) : Field::angle(0), 1}};

@@ -117,7 +117,6 @@ void validate(const LensDesignProblem& problem) {
   const TransverseMerit& m = problem.merit;
   if (!(m.epd > 0) || !std::isfinite(m.epd)) bad("merit.epd = " + number(m.epd) + " is not positive");
   if (!std::isfinite(m.z_image)) bad("merit.z_image = " + number(m.z_image) + " is not finite");
-  if (!(std::fabs(m.field_deg) < 90)) bad("merit.field_deg = " + number(m.field_deg) + " is not in (-90, 90)");
   if (!(m.weight >= 0) || !std::isfinite(m.weight))
     bad("merit.weight = " + number(m.weight) + " is not a non-negative finite number");
   for (std::size_t i = 0; i < problem.operands.size(); ++i) {
@@ -148,10 +147,8 @@ void validate(const LensDesignProblem& problem) {
   if (m.stop_surface < 1 || m.stop_surface > surfaces)
     bad("merit.stop_surface = " + std::to_string(m.stop_surface) + " is not a surface of the lens (1.." +
         std::to_string(surfaces) + ")");
-  if (!m.fields.empty() && m.field_deg != 0)
-    bad("merit.field_deg = " + number(m.field_deg) +
-        " beside merit.fields: give the field once (field_deg only for the one-field default)");
-  double field_total = m.fields.empty() ? 1 : 0, wavelength_total = m.wavelengths.empty() ? 1 : 0;
+  if (m.fields.empty()) bad("merit.fields is empty: give at least one field (the default is on axis)");
+  double field_total = 0, wavelength_total = m.wavelengths.empty() ? 1 : 0;
   for (std::size_t i = 0; i < m.fields.size(); ++i) {
     const MeritField& f = m.fields[i];
     const std::string name = "merit.fields[" + std::to_string(i) + "]";
@@ -219,8 +216,7 @@ bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<
                  double* total_weight) {
   const TransverseMerit& m = problem.merit;
   out.clear();
-  const std::vector<MeritField> fields =
-      m.fields.empty() ? std::vector<MeritField>{{Field::angle(m.field_deg), 1}} : m.fields;
+  const std::vector<MeritField>& fields = m.fields;
   const std::vector<MeritWavelength> wavelengths =
       m.wavelengths.empty() ? std::vector<MeritWavelength>{{m.wavelength_um, 1}} : m.wavelengths;
   double total = 0;

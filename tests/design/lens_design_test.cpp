@@ -1137,14 +1137,14 @@ TEST(MeritRayResiduals, OneFieldOneWavelengthIsTheMeritBeforeBeamBitForBit) {
   p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic},
                  {2, LensParameter::curvature}, {.surface = 2, .parameter = LensParameter::aspheric, .order = 4},
                  {1, LensParameter::thickness}};
-  p.merit.epd = 20, p.merit.z_image = 76, p.merit.field_deg = 3.5;
+  p.merit.epd = 20, p.merit.z_image = 76, p.merit.fields = {{snell::Field::angle(3.5), 1}};
   const std::vector<snell::TransverseRayResidual> now = snell::merit_ray_residuals(p);
   const std::vector<snell::LensVariableSlot> slots = {{0, LensParameter::curvature},
                                                       {0, LensParameter::conic},
                                                       {1, LensParameter::curvature},
                                                       {1, LensParameter::aspheric, 0},
                                                       {0, LensParameter::thickness}};
-  const double a = p.merit.field_deg * std::numbers::pi / 180, h = p.merit.epd / 2;
+  const double a = 3.5 * std::numbers::pi / 180, h = p.merit.epd / 2;
   const Vec3d d{0, std::sin(a), std::cos(a)};
   std::vector<snell::TransverseRayResidual> before;
   const auto surfaces = snell::conic_surfaces(p.lens, p.merit.wavelength_um);
@@ -1262,10 +1262,9 @@ TEST(MeritRayResiduals, BadFieldsAndWavelengthsThrowNamingThem) {
   EXPECT_NE(message().find("merit.fields[0]: field angle 95"), std::string::npos) << message();
   p.merit.fields = {{snell::Field::object_height(5)}};
   EXPECT_NE(message().find("merit.fields[0]: an object height"), std::string::npos) << message();
+  p.merit.fields.clear();
+  EXPECT_NE(message().find("merit.fields is empty"), std::string::npos) << message();
   p.merit.fields = {{snell::Field::angle(1)}};
-  p.merit.field_deg = 2;
-  EXPECT_NE(message().find("merit.field_deg = 2 beside merit.fields"), std::string::npos) << message();
-  p.merit.field_deg = 0;
   p.merit.wavelengths = {{0.55}, {std::nan("")}};
   EXPECT_NE(message().find("merit.wavelengths[1].wavelength_um = nan"), std::string::npos) << message();
   p.merit.wavelengths = {{0.55, -0.5}};

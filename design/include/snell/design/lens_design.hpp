@@ -38,7 +38,7 @@
 // hinge without a positive height, merit.weight = 0 with no operands, a merit field or wavelength
 // weight that is negative or not finite (merit.fields[i].weight, merit.wavelengths[i].weight), a
 // wavelength that is not positive and finite, a field Beam cannot launch (merit.fields[i]: an
-// angle not in (−90°, 90°), an object height with the object at infinity), field_deg ≠ 0 beside
+// angle not in (−90°, 90°), an object height with the object at infinity), no field in
 // merit.fields, every field × wavelength weight 0, a stop that is not a surface, options for
 // which IsValid() is false.
 #include <snell/core/beam.hpp>
@@ -95,8 +95,8 @@ struct MeritWavelength {
 /// ray part of the cost is weight² × ½ Σ_fields Σ_wavelengths w_f w_λ × (mean square spot radius
 /// about that field's primary chief ray).
 ///
-/// The default is one field (the angle field_deg) at one wavelength (wavelength_um), weights 1:
-///   merit.fields = {{snell::Field::angle(0)}, {snell::Field::angle(5), 0.5}};   // field_deg 0
+/// The default is one field (on axis) at one wavelength (wavelength_um), weights 1:
+///   merit.fields = {{snell::Field::angle(0)}, {snell::Field::angle(5), 0.5}};
 ///   merit.wavelengths = {{0.5875618}, {0.4861327}, {0.6562725}};               // d, F, C
 struct TransverseMerit {
   /// The primary wavelength: every chief ray (the reference of the spot) and the paraxial operands
@@ -104,15 +104,13 @@ struct TransverseMerit {
   double wavelength_um = 0.5875618;  ///< d line
   double epd = 0;                    ///< entrance pupil diameter, mm
   double z_image = 0;                ///< the image plane, mm from surface 1's vertex
-  /// The merit's one field angle (degrees, y–z plane, direction (0, sin a, cos a)) when `fields`
-  /// is empty; must be 0 when `fields` is given (the field is said once).
-  double field_deg = 0;
   int rings = 4;  ///< Gaussian quadrature: exact for r^(2k) up to k = 2 rings − 1
   int arms = 6;
   /// Multiplies every ray residual (the ray part of the cost is weight² × ½ the mean square spot
   /// radius); 0 = no ray merit, no rays traced (a purely paraxial merit: operands only).
   double weight = 1;
-  std::vector<MeritField> fields;            ///< empty: {Field::angle(field_deg), 1}
+  /// At least one; an angle a is the direction (0, sin a, cos a) (y–z plane), as in beam.hpp.
+  std::vector<MeritField> fields{{Field::angle(0), 1}};
   std::vector<MeritWavelength> wavelengths;  ///< empty: {wavelength_um, 1}
   int stop_surface = 1;  ///< the aperture stop (1-based); it fixes the entrance pupil
   bool aim = false;      ///< real-ray aiming at the stop (BeamOptions::aim), on the start lens
