@@ -5,6 +5,7 @@
 // on, the surface table up to `image`, after which only comments may follow. What only the whole
 // file shows (a missing aperture, wavelength, field) is checked at the end.
 #include "detail/atomic_file.hpp"
+#include "detail/lens_writing.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/snell_lens_file.hpp>
@@ -520,19 +521,8 @@ LensFile read_snell_lens_file(const std::string& path) { return read(path).file;
 std::string format_snell_lens(const SnellLens& z) {
   const LensFile& f = z.file;
   const std::string who = "write_snell_lens: " + f.name + ": ";
-  if (f.lens.surfaces.empty()) throw InvalidInput(who + "no surface");
-  if (f.fields.empty()) throw InvalidInput(who + "no field");
-  for (const Field& field : f.fields)
-    if (field.kind != f.fields.front().kind)
-      throw InvalidInput(who + "fields mix angles and object heights (a .lens 'fields' line holds one kind)");
-  if (f.stop_surface < 1 || f.stop_surface > static_cast<int>(f.lens.surfaces.size()))
-    throw InvalidInput(who + "stop surface " + std::to_string(f.stop_surface) + " is not a surface number");
-  std::vector<WeightedWavelength> wavelengths = z.wavelengths;
-  int primary = z.primary_wavelength;
-  if (wavelengths.empty()) wavelengths = {{f.wavelength_um, 1.0}}, primary = 1;
-  if (primary < 1 || primary > static_cast<int>(wavelengths.size()) ||
-      wavelengths[static_cast<std::size_t>(primary - 1)].um != f.wavelength_um)
-    throw InvalidInput(who + "the primary wavelength is not file.wavelength_um");
+  const auto [wavelengths, primary] =
+      detail::check_writable(f, z.wavelengths, z.primary_wavelength, who, "a .lens 'fields' line holds one kind");
 
   Writer w(f.name);
   std::string table;

@@ -6,6 +6,7 @@
 // only the whole file shows (the surface sequence, the aperture, wavelengths, fields) and builds
 // the LensFile.
 #include "detail/atomic_file.hpp"
+#include "detail/lens_writing.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
 #include <snell/geometry/zmx_file.hpp>
@@ -554,22 +555,11 @@ std::string glas_line(const Medium& m, const std::string& who, const std::string
 std::string format_zmx(const ZmxLens& z) {
   const LensFile& f = z.file;
   const std::string who = "write_zmx: " + f.name + ": ";
-  if (f.lens.surfaces.empty()) throw InvalidInput(who + "no surface");
-  if (f.fields.empty()) throw InvalidInput(who + "no field");
-  for (const Field& field : f.fields)
-    if (field.kind != f.fields.front().kind)
-      throw InvalidInput(who + "fields mix angles and object heights (FTYP gives one kind)");
+  const auto [wavelengths, primary] =
+      detail::check_writable(f, z.wavelengths, z.primary_wavelength, who, "FTYP gives one kind");
   const bool heights = f.fields.front().kind == Field::Kind::object_height;
   if (heights && !std::isfinite(f.lens.object_distance))
     throw InvalidInput(who + "object heights with the object at infinity");
-  if (f.stop_surface < 1 || f.stop_surface > static_cast<int>(f.lens.surfaces.size()))
-    throw InvalidInput(who + "stop surface " + std::to_string(f.stop_surface) + " is not a surface number");
-  std::vector<WeightedWavelength> wavelengths = z.wavelengths;
-  int primary = z.primary_wavelength;
-  if (wavelengths.empty()) wavelengths = {{f.wavelength_um, 1.0}}, primary = 1;
-  if (primary < 1 || primary > static_cast<int>(wavelengths.size()) ||
-      wavelengths[static_cast<std::size_t>(primary - 1)].um != f.wavelength_um)
-    throw InvalidInput(who + "the primary wavelength is not file.wavelength_um");
   auto finite = [&](double x, const std::string& what) {
     if (!std::isfinite(x)) throw InvalidInput(who + what + " is not finite");
     return format_number(x);
