@@ -78,12 +78,17 @@ SequentialLens random_lens(std::mt19937_64& rng) {
   return lens;
 }
 
-TEST(TraceConicRay, AgreesWithTraceRealRayForDouble) {
-  std::mt19937_64 rng(20261215);
-  std::uniform_real_distribution<double> height(-11, 11), slope(-0.2, 0.2), z0(-5, 0);
+/// trace_conic_ray<double> against trace_real_ray on 200 random lenses × 50 rays (origins within
+/// ±max_height, slopes within ±max_slope): the same fate and surface, and the image point and
+/// direction within kTraceAgreement (and, for conics, the same z). Both outcomes must be exercised
+/// (> 1000 arrived, > 100 stopped) for the agreement to mean something.
+void expect_conic_trace_agrees(SequentialLens (*make_lens)(std::mt19937_64&), std::uint64_t seed,
+                               double max_height, double max_slope, bool same_z, const char* label) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> height(-max_height, max_height), slope(-max_slope, max_slope), z0(-5, 0);
   int arrived = 0, stopped = 0, identical = 0;
   for (int lens_case = 0; lens_case < 200; ++lens_case) {
-    const SequentialLens lens = random_lens(rng);
+    const SequentialLens lens = make_lens(rng);
     const auto surfaces = snell::conic_surfaces(lens, 0.5875618);
     double z_image = 0;
     for (const auto& s : lens.surfaces) z_image += s.thickness;
@@ -103,16 +108,21 @@ TEST(TraceConicRay, AgreesWithTraceRealRayForDouble) {
       const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
       EXPECT_LE(std::fabs(got.point.x - want.point.x), kTraceAgreement * scale) << got.point;
       EXPECT_LE(std::fabs(got.point.y - want.point.y), kTraceAgreement * scale) << got.point;
-      EXPECT_EQ(got.point.z, want.point.z);
+      if (same_z) {
+        EXPECT_EQ(got.point.z, want.point.z);
+      }
       EXPECT_LE(std::fabs(got.direction.x - want.direction.x), kTraceAgreement);
       EXPECT_LE(std::fabs(got.direction.y - want.direction.y), kTraceAgreement);
     }
   }
-  std::cout << arrived << " rays arrived (" << identical << " bit-identical to trace_real_ray), "
+  std::cout << label << arrived << " rays arrived (" << identical << " bit-identical to trace_real_ray), "
             << stopped << " stopped (same fate and surface)\n";
-  // Both outcomes must be exercised for the agreement to mean something.
   EXPECT_GT(arrived, 1000);
   EXPECT_GT(stopped, 100);
+}
+
+TEST(TraceConicRay, AgreesWithTraceRealRayForDouble) {
+  expect_conic_trace_agrees(random_lens, 20261215, 11, 0.2, true, "");
 }
 
 TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
@@ -149,38 +159,7 @@ SequentialLens random_aspheric_lens(std::mt19937_64& rng) {
 // certified Newton of trace_real_ray), so with aspheres too it must be bit-identical (the same
 // 1e-15 bound as for conics, for the same reason).
 TEST(TraceConicRay, AgreesWithTraceRealRayForDoubleAspheres) {
-  std::mt19937_64 rng(20261216);
-  std::uniform_real_distribution<double> height(-9, 9), slope(-0.15, 0.15), z0(-5, 0);
-  int arrived = 0, stopped = 0, identical = 0;
-  for (int lens_case = 0; lens_case < 200; ++lens_case) {
-    const SequentialLens lens = random_aspheric_lens(rng);
-    const auto surfaces = snell::conic_surfaces(lens, 0.5875618);
-    double z_image = 0;
-    for (const auto& s : lens.surfaces) z_image += s.thickness;
-    for (int ray = 0; ray < 50; ++ray) {
-      const Vec3d o{height(rng), height(rng), z0(rng)};
-      const Vec3d d{slope(rng), slope(rng), 1};
-      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
-      const auto got = snell::trace_conic_ray<double>(surfaces, 1.0, o, d, z_image + 10);
-      ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
-      ASSERT_EQ(got.surface, want.surface);
-      if (want.fate != snell::RayFate::arrived) {
-        ++stopped;
-        continue;
-      }
-      ++arrived;
-      identical += got.point == want.point && got.direction == want.direction;
-      const double scale = std::max(1.0, std::hypot(want.point.x, want.point.y));
-      EXPECT_LE(std::fabs(got.point.x - want.point.x), kTraceAgreement * scale) << got.point;
-      EXPECT_LE(std::fabs(got.point.y - want.point.y), kTraceAgreement * scale) << got.point;
-      EXPECT_LE(std::fabs(got.direction.x - want.direction.x), kTraceAgreement);
-      EXPECT_LE(std::fabs(got.direction.y - want.direction.y), kTraceAgreement);
-    }
-  }
-  std::cout << "aspheres: " << arrived << " rays arrived (" << identical
-            << " bit-identical to trace_real_ray), " << stopped << " stopped\n";
-  EXPECT_GT(arrived, 1000);
-  EXPECT_GT(stopped, 100);
+  expect_conic_trace_agrees(random_aspheric_lens, 20261216, 9, 0.15, false, "aspheres: ");
 }
 
 // The Jet trace's values through aspheres: intersect_surface's certified root, then one Newton
