@@ -2,16 +2,13 @@
 // vtkPNGReader — the requested size, not blank, each series' colour present, log axes with markers —
 // the automatic scale rule, the CSV text, atomic writes, and the errors (checked before any
 // rendering, so those tests need no display).
+#include "png_image.hpp"
+
 #include <snell/core/error.hpp>
 #include <snell/viz/chart.hpp>
 #include <snell/viz/colormap.hpp>
 #include <snell/viz/png.hpp>
 
-#include <vtkDataArray.h>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkPointData.h>
 
 #include <gtest/gtest.h>
 
@@ -54,32 +51,9 @@ fs::path scratch_dir(const std::string& name) {
   return dir;
 }
 
-struct Image {
-  int width = 0, height = 0, components = 0;
-  std::vector<std::array<int, 3>> pixels;
-};
 
-Image read_png(const std::string& path) {
-  vtkNew<vtkPNGReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkImageData* image = reader->GetOutput();
-  int dims[3];
-  image->GetDimensions(dims);
-  Image out;
-  out.width = dims[0];
-  out.height = dims[1];
-  vtkDataArray* scalars = image->GetPointData()->GetScalars();
-  if (scalars == nullptr) return out;
-  out.components = scalars->GetNumberOfComponents();
-  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i) {
-    std::array<int, 3> p{};
-    for (int k = 0; k < 3 && k < out.components; ++k)
-      p[static_cast<std::size_t>(k)] = static_cast<int>(scalars->GetComponent(i, k));
-    out.pixels.push_back(p);
-  }
-  return out;
-}
+using snell_test::Image;
+using snell_test::read_png;
 
 int pixels_like(const Image& im, const snell::Rgb& c) {
   const std::array<int, 3> want{static_cast<int>(std::lround(c.r * 255)),

@@ -1,6 +1,7 @@
 // write_ray_fan_png (viz/png.hpp): images read back with vtkPNGReader and judged by pixel
 // statistics — not blank, the right size, distinct hues for distinct wavelengths, heavier rays on
 // top — plus atomic writes and the errors.
+#include "png_image.hpp"
 #include "sample_fan.hpp"
 
 #include <snell/core/error.hpp>
@@ -9,11 +10,6 @@
 #include <snell/viz/from_trace.hpp>
 #include <snell/viz/png.hpp>
 
-#include <vtkDataArray.h>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkPointData.h>
 
 #include <gtest/gtest.h>
 
@@ -57,34 +53,9 @@ fs::path scratch_dir(const std::string& name) {
   return dir;
 }
 
-struct Image {
-  int width = 0, height = 0, components = 0;
-  std::vector<std::array<int, 3>> pixels;  // row-major from the bottom row (VTK's order)
-  std::array<int, 3> at(int x, int y) const { return pixels[static_cast<std::size_t>(y * width + x)]; }
-};
 
-Image read_png(const std::string& path) {
-  vtkNew<vtkPNGReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkImageData* image = reader->GetOutput();
-  int dims[3];
-  image->GetDimensions(dims);
-  Image out;
-  out.width = dims[0];
-  out.height = dims[1];
-  vtkDataArray* scalars = image->GetPointData()->GetScalars();
-  if (scalars == nullptr) return out;
-  out.components = scalars->GetNumberOfComponents();
-  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i) {
-    std::array<int, 3> p{};
-    for (int k = 0; k < 3 && k < out.components; ++k) {
-      p[static_cast<std::size_t>(k)] = static_cast<int>(scalars->GetComponent(i, k));
-    }
-    out.pixels.push_back(p);
-  }
-  return out;
-}
+using snell_test::Image;
+using snell_test::read_png;
 
 double ink_fraction(const Image& im) {
   if (im.pixels.empty()) return 0;
