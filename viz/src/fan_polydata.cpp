@@ -13,8 +13,10 @@
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkRenderWindow.h>
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <atomic>
@@ -146,6 +148,17 @@ std::string write_png_bytes(vtkPNGWriter& writer, const std::string& tmp) {
   out.close();
   if (!out) return "writing the temporary file '" + tmp + "' failed";
   return {};
+}
+
+std::string write_window_png(vtkRenderWindow& window, const std::string& tmp) {
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(&window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputConnection(grab->GetOutputPort());
+  return write_png_bytes(*writer, tmp);
 }
 
 void write_pixels_png(const std::string& path, const char* fn, int width, int height,

@@ -7,6 +7,7 @@
 #include <vtkSmartPointer.h>
 
 class vtkPNGWriter;
+class vtkRenderWindow;
 
 #include <functional>
 #include <vector>
@@ -34,6 +35,10 @@ void write_atomically(const std::string& path, const char* fn,
 /// Encodes what `writer` was given (its input set by the caller) as PNG in memory and writes the
 /// bytes to the file tmp: an empty string, or what went wrong (for write_atomically).
 std::string write_png_bytes(vtkPNGWriter& writer, const std::string& tmp);
+
+/// Grabs what `window` has rendered (RGB, back buffer) and writes it as PNG to the file tmp
+/// (write_png_bytes): an empty string, or what went wrong.
+std::string write_window_png(vtkRenderWindow& window, const std::string& tmp);
 
 /// Writes width × height pixels (row-major from the top-left, components in [0, 1], clamped) as
 /// an RGB PNG at path, atomically (write_atomically; errors name fn).

@@ -7,9 +7,7 @@
 #include "scene_builder.hpp"
 
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 #include <vtkRenderWindow.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <cstdlib>
 #include <string>
@@ -36,15 +34,7 @@ void write_ray_fan_png(const RayFan& fan, const std::string& path, const ViewOpt
     detail::build_scene(window, fan, options);
     window->Render();
 
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->Update();
-
-    vtkNew<vtkPNGWriter> writer;
-    writer->SetInputConnection(grab->GetOutputPort());
-    return detail::write_png_bytes(*writer, tmp);
+    return detail::write_window_png(*window, tmp);
   });
 }
 
