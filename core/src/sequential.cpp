@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <ostream>
+#include <sstream>
 #include <string>
 
 namespace snell {
@@ -66,6 +67,25 @@ std::optional<SagTerms> sag_terms(const SequentialSurface& s, double rho) {
 }
 
 }  // namespace
+
+namespace detail {
+void check_mirror_medium(int surface, double n_before, double n_after) {
+  if (n_after == n_before) return;
+  std::ostringstream os;
+  os.precision(17);
+  os << "surface " << surface << " is a mirror, but its medium_after has index " << n_after
+     << " and the medium before it " << n_before
+     << ": the reflected light returns into the medium it came in (give that medium)";
+  throw InvalidInput(os.str());
+}
+}  // namespace detail
+
+int final_direction_sign(const SequentialLens& lens) {
+  int sign = 1;
+  for (const SequentialSurface& s : lens.surfaces)
+    if (s.mirror) sign = -sign;
+  return sign;
+}
 
 double sag(const SequentialSurface& s, double r) {
   has_aspheric(s);  // validates the coefficient count
@@ -163,14 +183,17 @@ ParaxialTrace paraxial_trace(const SequentialLens& lens, double wavelength_um, i
   ParaxialTrace r;
   // y–nu trace: at each surface n'u' = n u - y c (n' - n), then y += t u' to the next vertex.
   // Ray 1: y = 1, u = 0 (kept in exactly the operations of the first slice, so that EFL and BFL
-  // do not move by a rounding); ray 2: y = 0, nu = 1.
+  // do not move by a rounding); ray 2: y = 0, nu = 1. Indices are signed: negative while the
+  // light travels towards −z (after an odd number of mirrors), n' = −n at a mirror.
   double n = lens.object_medium.index(wavelength_um);
   r.n_object = n;
   double y = 1, u = 0, y2 = 0, nu2 = 1;
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
     const SequentialSurface& s = lens.surfaces[i];
     if (static_cast<int>(i) + 1 == stop_surface) r.a_stop = y, r.b_stop = y2;
-    const double n_after = s.medium_after.index(wavelength_um);
+    const double n_physical = s.medium_after.index(wavelength_um);
+    if (s.mirror) detail::check_mirror_medium(static_cast<int>(i) + 1, std::fabs(n), n_physical);
+    const double n_after = s.mirror ? -n : std::copysign(n_physical, n);
     const double power = s.curvature * (n_after - n);
     r.petzval += power / (n * n_after);
     const double nu = n * u - y * s.curvature * (n_after - n);
@@ -294,13 +317,18 @@ RealRay trace_real_ray(const SequentialLens& lens, double wavelength_um, const V
       return r;
     }
     const double n_after = s.medium_after.index(wavelength_um);
-    const Refraction<double> out = refract(d, hit->normal, n, n_after);
-    if (!out.refracted()) {
-      r.fate = RayFate::total_internal_reflection, r.surface = number;
-      return r;
-    }
     r.optical_path += n * hit->t;  // |d| = 1, so t is the signed length
-    d = out.direction;
+    if (s.mirror) {
+      detail::check_mirror_medium(number, n, n_after);
+      d = reflect(d, hit->normal);
+    } else {
+      const Refraction<double> out = refract(d, hit->normal, n, n_after);
+      if (!out.refracted()) {
+        r.fate = RayFate::total_internal_reflection, r.surface = number;
+        return r;
+      }
+      d = out.direction;
+    }
     o = {q.x, q.y, q.z + z_vertex};
     n = n_after;
     z_vertex += s.thickness;
@@ -322,6 +350,10 @@ void trace_real_rays(const SequentialLens& lens, double wavelength_um, std::span
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i)
     index_after[i] = lens.surfaces[i].medium_after.index(wavelength_um);
   const double index_before = lens.object_medium.index(wavelength_um);
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i)
+    if (lens.surfaces[i].mirror)
+      detail::check_mirror_medium(static_cast<int>(i) + 1, i == 0 ? index_before : index_after[i - 1],
+                                  index_after[i]);
 
   // Blocks small enough to stay in cache, large enough for the batch kernel's vector width.
   constexpr std::size_t kBlock = 256;
@@ -364,11 +396,21 @@ void trace_real_rays(const SequentialLens& lens, double wavelength_um, std::span
         step[m] = hit->t;
         alive[m++] = k;
       }
-      refract(std::span<const RefractionQuery>(queries.data(), m),
-              std::span<Refraction<double>>(refracted.data(), m));
+      // A mirror reflects each ray (snell::reflect, as trace_real_ray); the rest go through the
+      // batch refraction kernel.
+      if (!s.mirror)
+        refract(std::span<const RefractionQuery>(queries.data(), m),
+                std::span<Refraction<double>>(refracted.data(), m));
       n_alive = 0;
       for (std::size_t a = 0; a < m; ++a) {
         const std::size_t k = alive[a];
+        if (s.mirror) {
+          path[k] += n * step[a];
+          d[k] = reflect(d[k], queries[a].n);
+          o[k] = {points[a].x, points[a].y, points[a].z + z_vertex};
+          alive[n_alive++] = k;
+          continue;
+        }
         if (!refracted[a].refracted()) {
           out[begin + k].fate = RayFate::total_internal_reflection, out[begin + k].surface = number;
           continue;

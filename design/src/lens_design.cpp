@@ -298,7 +298,9 @@ class BeamResidual {
     const auto lift = [](const Vec3d& v) { return Vec3<S>(S(v.x), S(v.y), S(v.z)); };
     const ConicRay<S> traced =
         trace_conic_ray<S>(through, index_before, lift(r.origin), lift(r.direction), z_image_);
-    if (traced.fate != RayFate::arrived || !(value_of(traced.direction.z) > 0)) return false;
+    if (traced.fate != RayFate::arrived ||
+        !(final_direction_sign(through) * value_of(traced.direction.z) > 0))
+      return false;
     out = traced.point;
     return std::isfinite(value_of(out.x)) && std::isfinite(value_of(out.y));
   }

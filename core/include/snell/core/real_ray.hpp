@@ -9,8 +9,9 @@
 // tracers); even aspheres by intersect_aspheric below (intersect_surface's certified Newton in
 // double, then one Newton step in S from that root, i.e. implicit differentiation); the same
 // refraction kernel (snell::refract<S>: certified for double, the same cancellation-free algebra
-// for Jets), and the same conventions (light along +z, surface 1's vertex at z = 0, c > 0 with
-// the centre of curvature at larger z, thickness to the next vertex). For S = double it
+// for Jets; snell::reflect<S> at a mirror), and the same conventions (light along +z, surface 1's
+// vertex at z = 0, c > 0 with the centre of curvature at larger z, thickness to the next vertex;
+// after a mirror light travels towards −z and the thicknesses are negative, sequential.hpp). For S = double it
 // reproduces trace_real_ray's image point to the last bits (tests/design/lens_design_test.cpp
 // checks 1e-15), aspheres included (for double intersect_aspheric is intersect_surface).
 //
@@ -50,7 +51,23 @@ struct ConicSurface {
   /// surface is intersected by intersect_aspheric (below), even when every value is 0 (a Jet
   /// coefficient at 0 still has a derivative).
   std::vector<S> aspheric;
+  /// A reflecting surface (SequentialSurface::mirror): snell::reflect<S> instead of refract;
+  /// index_after is then the index of the medium before it (the light returns into it).
+  bool mirror = false;
 };
+
+/// +1 when light leaves the last surface along +z, −1 after an odd number of mirrors.
+template <class S>
+int final_direction_sign(std::span<const ConicSurface<S>> surfaces) {
+  int sign = 1;
+  for (const ConicSurface<S>& s : surfaces)
+    if (s.mirror) sign = -sign;
+  return sign;
+}
+template <class S>
+int final_direction_sign(const std::vector<ConicSurface<S>>& surfaces) {
+  return final_direction_sign(std::span<const ConicSurface<S>>(surfaces));
+}
 
 /// The end of a ray: on the plane z = z_plane when it arrived, else where it stopped.
 template <class S>
@@ -192,19 +209,26 @@ std::optional<ConicHit<S>> intersect_aspheric(const S& c, const S& k, std::span<
 }
 
 /// The lens's surfaces at one wavelength in double, aspheric terms included (a surface whose
-/// `aspheric` is empty is a plain conic).
+/// `aspheric` is empty is a plain conic), mirrors marked. Throws snell::InvalidInput for a mirror
+/// whose medium_after differs in index from the medium before it.
 inline std::vector<ConicSurface<double>> conic_surfaces(const SequentialLens& lens,
                                                         double wavelength_um) {
   std::vector<ConicSurface<double>> out;
   out.reserve(lens.surfaces.size());
-  for (const SequentialSurface& s : lens.surfaces)
-    out.push_back({s.curvature, s.conic, s.thickness, s.medium_after.index(wavelength_um),
-                   s.semi_diameter, s.aspheric});
+  double n = lens.object_medium.index(wavelength_um);
+  for (const SequentialSurface& s : lens.surfaces) {
+    const double n_after = s.medium_after.index(wavelength_um);
+    if (s.mirror) detail::check_mirror_medium(static_cast<int>(out.size()) + 1, n, n_after);
+    out.push_back({s.curvature, s.conic, s.thickness, n_after, s.semi_diameter, s.aspheric,
+                   s.mirror});
+    n = n_after;
+  }
   return out;
 }
 
 /// Traces origin + t·direction through the surfaces (index_before before surface 1), then to the
-/// plane z = z_plane. Segments are lines (a surface may be met at t < 0), as in trace_real_ray.
+/// plane z = z_plane. Segments are lines (a surface may be met at t < 0), as in trace_real_ray;
+/// a mirror reflects by snell::reflect<S> (the certified kernel for double, as trace_real_ray).
 template <class S>
 ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double index_before,
                             const Vec3<S>& origin, const Vec3<S>& direction, double z_plane) {
@@ -231,12 +255,16 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
       r.fate = RayFate::vignetted, r.surface = number;
       return r;
     }
-    const Refraction<S> out = refract(d, hit->normal, S(n), S(s.index_after));
-    if (!out.refracted()) {
-      r.fate = RayFate::total_internal_reflection, r.surface = number;
-      return r;
+    if (s.mirror) {
+      d = reflect(d, hit->normal);
+    } else {
+      const Refraction<S> out = refract(d, hit->normal, S(n), S(s.index_after));
+      if (!out.refracted()) {
+        r.fate = RayFate::total_internal_reflection, r.surface = number;
+        return r;
+      }
+      d = out.direction;
     }
-    d = out.direction;
     o = Vec3<S>(q.x, q.y, q.z + z_vertex);
     n = s.index_after;
     z_vertex += s.thickness;

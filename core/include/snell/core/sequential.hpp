@@ -8,6 +8,17 @@
 // thickness is the axial distance to the next vertex (for the last surface, to the nominal image
 // plane). Units: millimetres; wavelengths in micrometres.
 //
+// Mirrors (SequentialSurface::mirror) follow Zemax's convention: after a mirror the light travels
+// towards −z, and every thickness after it is negative (the next vertex lies at smaller z) until a
+// second mirror turns the light back to +z. Curvatures keep their global meaning (c > 0: centre at
+// larger z), so a concave mirror facing light that arrives along +z has c < 0. The reflected light
+// returns into the medium it came in: a mirror's medium_after must have the index of the medium
+// before it (the traces throw snell::InvalidInput otherwise; the readers set it so). The paraxial
+// trace then uses signed indices, n′ = −n after a mirror (the usual unified treatment: n′u′ = n u −
+// y c (n′ − n) and y += t u′ hold unchanged), so a mirror's power is φ = −2 n c and a concave mirror
+// (c < 0) in air has EFL = 1/φ = −R/2 > 0; the real traces reflect by snell::reflect and keep the
+// physical (positive) indices, so optical paths are Σ n·t with n > 0.
+//
 // Even aspheres add Σ A_{2j} r^{2j} (j = 2..8: r⁴ … r¹⁶) to the conic sag; their real-ray
 // intersection is Newton's method from the conic's closed-form root, stopped by a certified test
 // (intersect_surface below, docs/LENSES.md). The paraxial trace gives EFL, BFL, FFL, focal and
@@ -36,6 +47,11 @@ struct SequentialSurface {
   /// Even-asphere coefficients A4, A6, …, A16 (mm^(1-2j)) of r⁴, r⁶, …, r¹⁶, added to the conic
   /// sag; empty is the plain conic. At most 7 terms (more throw snell::InvalidInput when traced).
   std::vector<double> aspheric;
+  /// A reflecting surface (Zemax's `GLAS MIRROR`): rays reflect (snell::reflect) instead of
+  /// refracting, and travel back along −z if they came along +z (and the other way). Its
+  /// medium_after is the medium the light came in (its index must equal the one before the
+  /// surface at every wavelength traced); the thicknesses after it are negative (header comment).
+  bool mirror = false;
 };
 
 /// The sag z(r) of a surface relative to its vertex (conic plus aspheric terms); NaN where the
@@ -92,7 +108,12 @@ struct ParaxialFigures {
   double z_rear_principal = 0;   ///< rear principal plane: z_image − n'/φ
   double petzval_sum = 0;        ///< Σ φ_i / (n_i n_i'), φ_i = c_i (n_i' − n_i), in 1/mm
 };
-/// Throws snell::InvalidInput for an empty lens or an afocal one (no finite focus).
+/// With mirrors the indices are signed (n′ = −n after a mirror, see the header comment): n′ is then
+/// −1 for a lens in air with one mirror, bfl is signed along z (negative when the focus lies
+/// before the last vertex, at smaller z), and a single concave mirror has efl = −R/2 > 0, ffl =
+/// efl, both principal planes on its vertex, and Petzval sum φ/(n n′) = −φ/n².
+/// Throws snell::InvalidInput for an empty lens or an afocal one (no finite focus), and for a mirror
+/// whose medium_after differs in index from the medium before it.
 ParaxialFigures paraxial(const SequentialLens& lens, double wavelength_um);
 std::ostream& operator<<(std::ostream& os, const ParaxialFigures& f);
 
@@ -141,10 +162,22 @@ struct RealRay {
   double optical_path = 0;   ///< Σ n·t from the origin to the last surface (t signed), when arrived
 };
 
+/// +1 when light leaves the last surface along +z, −1 after an odd number of mirrors.
+int final_direction_sign(const SequentialLens& lens);
+
+namespace detail {
+/// Throws snell::InvalidInput naming the surface (1-based) unless n_after == n_before: a mirror's
+/// medium_after must be the medium the light came in. Shared by every trace.
+void check_mirror_medium(int surface, double n_before, double n_after);
+}  // namespace detail
+
 /// Traces origin + t·direction through every surface (intersect_surface: closed form for conics,
-/// certified Newton for aspheres; the certified refraction kernel), then to the plane z = z_plane.
-/// Segments are lines, not rays: a surface may be met at t < 0 (a virtual segment, as when the
-/// beam starts on an entrance pupil behind surface 1).
+/// certified Newton for aspheres; the certified refraction kernel; snell::reflect at a mirror), then
+/// to the plane z = z_plane. Segments are lines, not rays: a surface may be met at t < 0 (a virtual
+/// segment, as when the beam starts on an entrance pupil behind surface 1). Of a conic's two roots
+/// the one on the sheet through the vertex is taken whichever way the ray travels, so rays going
+/// towards −z after a mirror meet the next surface as rays along +z do. Throws InvalidInput for a
+/// mirror whose medium_after differs in index from the medium before it.
 RealRay trace_real_ray(const SequentialLens& lens, double wavelength_um, const Vec3d& origin,
                        const Vec3d& direction, double z_plane);
 

@@ -8,7 +8,10 @@
 // list.
 //
 // Both come from the y–nu trace of sequential.cpp's paraxial(), in S: at each surface
-// n′u′ = n u − y c (n′ − n), then y += t u′ to the next vertex.
+// n′u′ = n u − y c (n′ − n), then y += t u′ to the next vertex, with the indices signed as there
+// (n′ = −n at a mirror, negative while the light travels towards −z; Welford's formulas below hold
+// for mirrors with those signs, his §8.4: a spherical mirror in air has S_I = −2 c³ h⁴, a
+// paraboloid 0).
 //   φ = −n′u′ for the ray y = 1, u = 0, EFL = 1/φ (as ParaxialFigures::efl).
 //   S_I = Σ_surfaces [ −A² y Δ(u/n) + 8 a (n′ − n) y⁴ ]   (Welford, Aberrations of Optical Systems,
 //   §7.3 and §8.4) for the marginal ray y = h (the entrance pupil's semi-diameter; stop at surface
@@ -27,6 +30,14 @@
 
 namespace snell {
 
+/// The index after a surface, signed as sequential.cpp's paraxial trace signs it: −n at a mirror
+/// (n the signed index before it), else index_after with the sign of n (negative while the light
+/// travels towards −z).
+template <class S>
+double signed_index_after(const ConicSurface<S>& s, double n) {
+  return s.mirror ? -n : std::copysign(s.index_after, n);
+}
+
 /// The power φ = −n′u′ (1/mm) of the surfaces for the ray y = 1, u = 0, n_object before surface 1
 /// (EFL = 1/φ, as ParaxialFigures::efl; φ = 0 is afocal).
 template <class S>
@@ -35,9 +46,10 @@ S paraxial_power(const std::vector<ConicSurface<S>>& surfaces, double n_object) 
   double n = n_object;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const ConicSurface<S>& s = surfaces[i];
-    const S nu = S(n) * u - y * s.curvature * S(s.index_after - n);
-    u = nu / S(s.index_after);
-    n = s.index_after;
+    const double n2 = signed_index_after(s, n);
+    const S nu = S(n) * u - y * s.curvature * S(n2 - n);
+    u = nu / S(n2);
+    n = n2;
     if (i + 1 < surfaces.size()) y = y + s.thickness * u;
   }
   return -(S(n) * u);
@@ -50,7 +62,7 @@ S seidel_spherical(const std::vector<ConicSurface<S>>& surfaces, double n_object
   double n = n_object;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const ConicSurface<S>& s = surfaces[i];
-    const double n2 = s.index_after;
+    const double n2 = signed_index_after(s, n);
     const S A = S(n) * (y * s.curvature + u);
     const S u2 = (S(n) * u - y * s.curvature * S(n2 - n)) / S(n2);
     const S delta = u2 / S(n2) - u / S(n);
@@ -78,11 +90,17 @@ enum class LensQuantity {
 };
 
 /// The gap after surface i (0-based, i + 1 must exist) at height h: t_i + sag_{i+1}(h) − sag_i(h)
-/// (h = 0: the centre thickness). false where a sag is undefined at h.
+/// (h = 0: the centre thickness), as a physical length: negated in a space the light crosses
+/// towards −z (after a mirror), where t_i < 0. false where a sag is undefined at h.
 template <class S>
 bool gap_at_height(const std::vector<ConicSurface<S>>& s, std::size_t i, double h, S& out) {
+  // The axial gap is signed along z; its physical length is −gap while the light travels towards −z
+  // (after an odd number of mirrors up to surface i).
+  double sign = 1;
+  for (std::size_t j = 0; j <= i; ++j)
+    if (s[j].mirror) sign = -sign;
   if (h == 0) {
-    out = s[i].thickness;
+    out = S(sign) * s[i].thickness;
     return true;
   }
   const S rho(h * h);
@@ -90,7 +108,7 @@ bool gap_at_height(const std::vector<ConicSurface<S>>& s, std::size_t i, double 
   const auto b = aspheric_sag<S>(s[i + 1].curvature, s[i + 1].conic,
                                  std::span<const S>(s[i + 1].aspheric), rho);
   if (!a || !b) return false;
-  out = s[i].thickness + (b->conic + b->aspheric) - (a->conic + a->aspheric);
+  out = S(sign) * (s[i].thickness + (b->conic + b->aspheric) - (a->conic + a->aspheric));
   return true;
 }
 

@@ -26,7 +26,8 @@
 //
 // Undefined (returns false, Ceres rejects the step; never a NaN): the ray or the chief ray misses
 // a surface, is vignetted or totally internally reflected, does not travel towards the image
-// plane (d_z <= 0 after the last surface), or any value is not finite.
+// plane (d_z <= 0 after the last surface; d_z >= 0 after an odd number of mirrors, when the light
+// leaves towards −z), or any value is not finite.
 #include <snell/core/real_ray.hpp>
 #include <snell/core/scalar.hpp>
 #include <snell/core/vec3.hpp>
@@ -61,7 +62,7 @@ bool apply_variables(const std::vector<ConicSurface<double>>& base,
   for (const ConicSurface<double>& b : base) {
     ConicSurface<S>& t = s.emplace_back();
     t.curvature = S(b.curvature), t.conic = S(b.conic), t.thickness = S(b.thickness);
-    t.index_after = b.index_after, t.semi_diameter = b.semi_diameter;
+    t.index_after = b.index_after, t.semi_diameter = b.semi_diameter, t.mirror = b.mirror;
     for (const double a : b.aspheric) t.aspheric.push_back(S(a));
   }
   for (std::size_t i = 0; i < variables.size(); ++i) {
@@ -121,7 +122,9 @@ class TransverseRayResidual {
                            const Ray& r, Vec3<S>& out) {
       const ConicRay<S> traced = trace_conic_ray<S>(
           through, index_before, lift<S>(r.origin), lift<S>(r.direction), z_image_);
-      if (traced.fate != RayFate::arrived || !(value_of(traced.direction.z) > 0)) return false;
+      if (traced.fate != RayFate::arrived ||
+          !(final_direction_sign(through) * value_of(traced.direction.z) > 0))
+        return false;
       out = traced.point;
       return std::isfinite(value_of(out.x)) && std::isfinite(value_of(out.y));
     };
