@@ -92,11 +92,12 @@ void expect_conic_trace_agrees(SequentialLens (*make_lens)(std::mt19937_64&), st
     const auto surfaces = snell::conic_surfaces(lens, 0.5875618);
     double z_image = 0;
     for (const auto& s : lens.surfaces) z_image += s.thickness;
+    z_image += 10 * snell::final_direction_sign(lens);  // beyond the last vertex, in the light's way
     for (int ray = 0; ray < 50; ++ray) {
       const Vec3d o{height(rng), height(rng), z0(rng)};
       const Vec3d d{slope(rng), slope(rng), 1};
-      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image + 10);
-      const auto got = snell::trace_conic_ray<double>(surfaces, 1.0, o, d, z_image + 10);
+      const snell::RealRay want = snell::trace_real_ray(lens, 0.5875618, o, d, z_image);
+      const auto got = snell::trace_conic_ray<double>(surfaces, 1.0, o, d, z_image);
       ASSERT_EQ(static_cast<int>(got.fate), static_cast<int>(want.fate)) << "lens " << lens_case;
       ASSERT_EQ(got.surface, want.surface);
       if (want.fate != snell::RayFate::arrived) {
@@ -125,6 +126,32 @@ TEST(TraceConicRay, AgreesWithTraceRealRayForDouble) {
   expect_conic_trace_agrees(random_lens, 20261215, 11, 0.2, true, "");
 }
 
+// A random lens of random_lens's kind in which each surface is a mirror with probability 1/3: its
+// medium_after is then the medium before it, and the thicknesses after it change sign (Zemax's
+// convention: negative while the light travels towards −z). Mirrors of any curvature and conic,
+// one or several, in air or inside glass (a Mangin mirror).
+SequentialLens random_mirror_lens(std::mt19937_64& rng) {
+  SequentialLens lens = random_lens(rng);
+  double sign = 1;
+  Medium before = lens.object_medium;
+  for (SequentialSurface& s : lens.surfaces) {
+    if (rng() % 3 == 0) {
+      s.mirror = true;
+      s.medium_after = before;
+      sign = -sign;
+    }
+    s.thickness = sign * std::fabs(s.thickness);
+    before = s.medium_after;
+  }
+  return lens;
+}
+
+// With mirrors, trace_conic_ray<double> reflects by the same certified snell::reflect as
+// trace_real_ray: the same fates and bit-identical points (the same kTraceAgreement bound).
+TEST(TraceConicRay, AgreesWithTraceRealRayForDoubleWithMirrors) {
+  expect_conic_trace_agrees(random_mirror_lens, 20261218, 11, 0.2, true, "mirrors: ");
+}
+
 TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   using J = ceres::Jet<double, 2>;
   SequentialLens lens;
@@ -141,6 +168,43 @@ TEST(TraceConicRay, JetValuesAreTheDoubleTrace) {
   // so within a few u per operation of the certified double: 1e-13 relative over two surfaces.
   EXPECT_NEAR(rj.point.y.a, rd.point.y, 1e-13 * std::fabs(rd.point.y));
   EXPECT_TRUE(std::isfinite(rj.point.y.v[0]) && std::isfinite(rj.point.y.v[1]));
+}
+
+// The Jet trace through mirrors: snell::reflect<Jet> is the generic d − 2 (d·n)/|n|² n (a few u per
+// operation), so the values agree with the certified double trace to ~1e-13 relative, as for
+// refraction; the derivatives are finite. A Cassegrain (paraboloid primary, hyperboloid
+// secondary) and a Mangin mirror (refraction, reflection inside the glass, refraction).
+TEST(TraceConicRay, JetValuesThroughMirrorsAreTheDoubleTrace) {
+  using J = ceres::Jet<double, 2>;
+  SequentialLens cassegrain;
+  SequentialSurface primary = surface(-1 / 400.0, -1, -150, Medium());
+  SequentialSurface secondary = surface(-1 / 133.33333333333334, -2.5, 200, Medium());
+  primary.mirror = secondary.mirror = true;
+  cassegrain.surfaces = {primary, secondary};
+  SequentialLens mangin;
+  const Medium glass = Medium::constant(1.5);
+  SequentialSurface back = surface(-1 / 250.0, 0, -5, glass);
+  back.mirror = true;
+  mangin.surfaces = {surface(-1 / 300.0, 0, 5, glass), back, surface(-1 / 300.0, 0, -100, Medium())};
+  for (const auto& [lens, z] : {std::pair{&cassegrain, 50.0}, std::pair{&mangin, -100.0}}) {
+    const auto sd = snell::conic_surfaces(*lens, 0.55);
+    std::vector<snell::ConicSurface<J>> sj;
+    for (const auto& s : sd)
+      sj.push_back({J(s.curvature), J(s.conic), J(s.thickness), s.index_after, 0, {}, s.mirror});
+    sj[0].curvature = J(sd[0].curvature, 0), sj[1].conic = J(sd[1].conic, 1);
+    for (const double h : {3.0, 20.0, -35.0}) {
+      const auto rd = snell::trace_conic_ray<double>(sd, 1.0, Vec3d{0, h, 0}, Vec3d{0, 0.01, 1}, z);
+      const snell::RealRay rr = snell::trace_real_ray(*lens, 0.55, Vec3d{0, h, 0}, Vec3d{0, 0.01, 1}, z);
+      const auto rj = snell::trace_conic_ray<J>(sj, 1.0, {J(0), J(h), J(0)}, {J(0), J(0.01), J(1)}, z);
+      ASSERT_EQ(rd.fate, snell::RayFate::arrived);
+      ASSERT_EQ(rj.fate, snell::RayFate::arrived);
+      EXPECT_EQ(rd.point, rr.point);
+      EXPECT_EQ(rd.direction, rr.direction);
+      EXPECT_NEAR(rj.point.y.a, rd.point.y, 1e-13 * std::max(1.0, std::fabs(rd.point.y)));
+      EXPECT_NEAR(rj.direction.z.a, rd.direction.z, 1e-15);
+      EXPECT_TRUE(std::isfinite(rj.point.y.v[0]) && std::isfinite(rj.point.y.v[1]));
+    }
+  }
 }
 
 // A random lens of random_lens's kind whose surfaces carry A4, A6, A8 terms with sags of up to
@@ -326,6 +390,37 @@ TEST(TransverseRayResidual, GradientCheckerAgreesForAspheresAndThicknesses) {
     EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
     EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
     std::cout << "GradientChecker, aspheres and thicknesses: maximum relative error "
+              << results.maximum_relative_error << '\n';
+  }
+}
+
+// Through a mirror: a Mangin mirror (the light refracts into the glass, reflects off the silvered
+// back, refracts out towards −z), the back's curvature and conic and both (signed) thicknesses as
+// variables, an off-axis field and skew rays.
+TEST(TransverseRayResidual, GradientCheckerAgreesThroughAMirror) {
+  SequentialLens lens;
+  const Medium glass = Medium::constant(1.6);
+  SequentialSurface back = surface(-1 / 250.0, 0.4, -5, glass);
+  back.mirror = true;
+  lens.surfaces = {surface(-1 / 300.0, 0, 5, glass), back, surface(-1 / 300.0, -2, -110, Medium())};
+  const std::vector<snell::LensVariableSlot> slots = {{1, LensParameter::curvature},
+                                                      {1, LensParameter::conic},
+                                                      {0, LensParameter::thickness},
+                                                      {1, LensParameter::thickness}};
+  const Vec3d d{0, std::sin(0.02), std::cos(0.02)};
+  const std::vector<double> scale = {0.01, 1, 1, 1};
+  for (const Vec3d& o : {Vec3d{3, 6, 0}, Vec3d{-7, 12, 0}, Vec3d{0, -19, 0}}) {
+    const ScaledCost cost(make_cost(lens, slots, o, d, -100, 0.3), scale);
+    const double x[] = {-100 / 250.0, 0.4, 5, -5};
+    const double* parameters[] = {x};
+    ceres::NumericDiffOptions numeric;
+    numeric.ridders_relative_initial_step_size = 1e-3;
+    const ceres::GradientChecker checker(
+        &cost, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(parameters, kGradientCheckPrecision, &results)) << results.error_log;
+    EXPECT_LE(results.maximum_relative_error, kGradientCheckPrecision);
+    std::cout << "GradientChecker, through a mirror: maximum relative error "
               << results.maximum_relative_error << '\n';
   }
 }
@@ -702,6 +797,52 @@ TEST(ParaxialOperands, SeidelSphericalVanishesForTheCartesianConicsAndEflIsParax
   }
 }
 
+// A mirror in air, stop on it, object at infinity (Welford §8.4, indices signed, n′ = −1):
+// S_I = −2 c³ h⁴ (1 + K): the paraboloid 0, the sphere 2 h⁴/|R|³ > 0 (under-corrected, like a
+// positive lens; the wavefront error is twice the sphere's r⁴/(8|R|³) departure from the
+// paraboloid, W040 = S_I/8 = h⁴/(4|R|³)). Checked against the real ray: its transverse error on
+// the paraxial image plane, S_I/(2 n′ u′) to third order (u′ = dy/dz), at h = 2 mm on R = −200 (the fifth
+// order is (h/R)² ≈ 1e-4 relative of it). EFL: paraxial()'s −R/2.
+TEST(ParaxialOperands, SeidelSphericalOfAMirror) {
+  const double R = -200, h = 2;
+  SequentialLens lens;
+  lens.surfaces = {surface(1 / R, 0, R / 2, Medium())};
+  lens.surfaces[0].mirror = true;
+  auto s = snell::conic_surfaces(lens, 0.5875618);
+  const double c = 1 / R;
+  const double si_sphere = snell::seidel_spherical<double>(s, 1.0, h);
+  EXPECT_NEAR(si_sphere, -2 * c * c * c * h * h * h * h, 1e-15 * std::fabs(si_sphere));
+  EXPECT_GT(si_sphere, 0);
+  const snell::RealRay r = snell::trace_real_ray(lens, 0.5875618, {0, h, 0}, {0, 0, 1}, R / 2);
+  ASSERT_EQ(r.fate, snell::RayFate::arrived);
+  // n′u′ = −1 · (−2 h c) with u′ = dy/dz (the trace's convention, in which the transverse
+  // aberration is +S_I/(2 n′u′); Welford's u′ = −dy/dz gives his −S_I/(2 n′u′)). Measured: the
+  // real ray lands 2.25e-4 relative beyond the third order.
+  const double n_u = -1 * (-2 * h * c);
+  EXPECT_NEAR(r.point.y, si_sphere / (2 * n_u), 1e-3 * std::fabs(si_sphere / (2 * n_u)));
+  s[0].conic = -1;
+  EXPECT_LE(std::fabs(snell::seidel_spherical<double>(s, 1.0, h)), 1e-20);
+  s[0].conic = -3;
+  EXPECT_NEAR(snell::seidel_spherical<double>(s, 1.0, h), -2 * si_sphere, 1e-15 * std::fabs(si_sphere));
+  EXPECT_NEAR(1 / snell::paraxial_power<double>(s, 1.0), -R / 2, 1e-13);
+  EXPECT_EQ(1 / snell::paraxial_power<double>(s, 1.0), snell::paraxial(lens, 0.5875618).efl);
+}
+
+// A thickness hinge after a mirror measures the physical gap: the thickness is −50 (the next
+// vertex 50 mm before the mirror), the gap 50 mm, on axis and at a height (with the sags).
+TEST(ThicknessHingeResidual, GapAfterAMirrorIsPhysical) {
+  SequentialLens lens;
+  lens.surfaces = {surface(-1 / 200.0, 0, -50, Medium()), surface(0, 0, 0, Medium())};
+  lens.surfaces[0].mirror = true;
+  const auto s = snell::conic_surfaces(lens, 0.55);
+  double gap = 0;
+  ASSERT_TRUE(snell::gap_at_height<double>(s, 0, 0, gap));
+  EXPECT_EQ(gap, 50);
+  ASSERT_TRUE(snell::gap_at_height<double>(s, 0, 10, gap));
+  // The mirror's sag at 10 mm is z = −(200 − √(200² − 100)) ≈ −0.25 mm: the gap there is 50 − 0.25.
+  EXPECT_NEAR(gap, 50 - (200 - std::sqrt(200.0 * 200 - 100)), 1e-12);
+}
+
 TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
   SequentialLens lens;
   lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
@@ -730,6 +871,103 @@ TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
     std::cout << "GradientChecker, " << quantity << ": maximum relative error "
               << results.maximum_relative_error << '\n';
   }
+}
+
+// (e) A paraboloid mirror. One mirror in air, a collimated axial beam (EPD 20 mm), the image plane
+// fixed at z = −f = −100 mm (after the mirror the light travels towards −z, Zemax's convention,
+// sequential.hpp): the only surface that images the axial beam without aberration onto that plane
+// is the paraboloid K = −1 with its focus there, R = −2f = −200 (concave to the beam, c < 0; EFL
+// −R/2 = f). Variables: the mirror's curvature and conic, as in (a) — the image plane fixes the
+// focus, so the curvature needs no EFL operand. Converged (the issue's): |K + 1| ≤ 1e-8 and RMS
+// spot ≤ 1e-9 f within 50 iterations, and |ΔR|/R ≤ 1e-10 as for (a) and (b). Achievable: the
+// marginal ray's landing point moves by ~h⁴|c|³/4 · f/h ≈ 3e-3 mm per unit K (twice a refracting
+// surface's, as a mirror doubles the sag's effect), against the ~1e-14 mm rounding of the image
+// point: K to ~1e-11, R to ~1e-15.
+struct ParaboloidOracle {
+  double f = 100, epd = 20;
+  double radius() const { return -2 * f; }
+  snell::LensDesignProblem problem(double c, double k) const {
+    snell::LensDesignProblem p;
+    SequentialSurface m = surface(c, k, -f, Medium());
+    m.mirror = true;
+    p.lens.surfaces = {m};
+    p.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic}};
+    p.merit.epd = epd, p.merit.z_image = -f;
+    return p;
+  }
+  bool converged(const snell::LensDesign& d) const {
+    const SequentialSurface& s = d.lens.surfaces[0];
+    return d.summary.IsSolutionUsable() && d.summary.iterations <= kMaxIterations &&
+           std::fabs(s.conic + 1) <= kConicTolerance &&
+           relative(1 / s.curvature, radius()) <= kRadiusRelativeTolerance &&
+           d.summary.final_rms <= kRmsSpotPerFocal * f;
+  }
+};
+
+TEST(OptimizeLens, OracleParaboloidMirror) {
+  const ParaboloidOracle o;
+  // Spheres of R = −300, −150 and −1000 (want −200), a flat mirror, and a convex hyperboloid.
+  for (const auto& [c, k] : {std::pair{-1 / 300.0, 0.0}, std::pair{-1 / 150.0, 0.0},
+                             std::pair{-1 / 1000.0, 0.0}, std::pair{0.0, 0.0},
+                             std::pair{1 / 200.0, -3.0}}) {
+    const snell::LensDesign d = snell::optimize_lens(o.problem(c, k));
+    const SequentialSurface& s = d.lens.surfaces[0];
+    std::cout << "oracle (e), start c = " << c << ", K = " << k << ": K = " << s.conic
+              << " (want -1), R = " << 1 / s.curvature << " (want " << o.radius()
+              << "), |dK| = " << std::fabs(s.conic + 1)
+              << ", |dR|/R = " << relative(1 / s.curvature, o.radius()) << "\n  " << d.summary << '\n';
+    expect_converged(d, o.f);
+    EXPECT_LE(std::fabs(s.conic + 1), kConicTolerance);
+    EXPECT_LE(relative(1 / s.curvature, o.radius()), kRadiusRelativeTolerance);
+    EXPECT_TRUE(s.mirror);
+    // The answer images the beam perfectly, as core's own spot() sees it.
+    const snell::Beam beam(d.lens, 0.5875618, snell::Field::angle(0), o.epd);
+    const snell::SpotFigures spot = snell::spot(d.lens, beam, snell::square_grid(21), -o.f);
+    EXPECT_LE(spot.rms_centroid, kRmsSpotPerFocal * o.f) << spot;
+  }
+}
+
+// 100 random starts, fixed seed: |R| log-uniform in [15, 2000] mm (the beam's semi-diameter is 10),
+// either sign (concave or convex); half of them spheres (K = 0), half generic conics, K uniform in
+// [−3, 1]; redrawn while the start's rays cannot be traced (as for (a) to (d)).
+TEST(OptimizeLens, OracleParaboloidMirrorFromRandomStarts) {
+  const ParaboloidOracle o;
+  std::mt19937_64 rng(65);
+  std::uniform_real_distribution<double> log_r(std::log(15.0), std::log(2000.0)), conic(-3, 1);
+  std::bernoulli_distribution sign(0.5), sphere(0.5);
+  int converged = 0, tried = 0, worst_iterations = 0, redrawn = 0;
+  double worst_time = 0, total_time = 0, total_iterations = 0, worst_dk = 0, worst_dr = 0;
+  while (tried < 100) {
+    const double c = (sign(rng) ? 1 : -1) * std::exp(-log_r(rng));
+    const double k = sphere(rng) ? 0.0 : conic(rng);
+    const snell::LensDesign d = snell::optimize_lens(o.problem(c, k));
+    if (d.summary.termination == snell::LensDesignTermination::failure && d.summary.initial_cost == 0) {
+      ++redrawn;
+      continue;
+    }
+    ++tried;
+    const SequentialSurface& s = d.lens.surfaces[0];
+    EXPECT_TRUE(std::isfinite(s.conic) && std::isfinite(s.curvature));
+    const bool ok = o.converged(d);
+    converged += ok;
+    if (ok) {
+      worst_iterations = std::max(worst_iterations, d.summary.iterations);
+      worst_dk = std::max(worst_dk, std::fabs(s.conic + 1));
+      worst_dr = std::max(worst_dr, relative(1 / s.curvature, o.radius()));
+    } else {
+      std::cout << "oracle (e) start c = " << c << ", K = " << k << ": K -> " << s.conic
+                << ", R -> " << 1 / s.curvature << "\n  " << d.summary << '\n';
+    }
+    worst_time = std::max(worst_time, d.summary.total_time_in_seconds);
+    total_time += d.summary.total_time_in_seconds;
+    total_iterations += d.summary.iterations;
+  }
+  std::cout << "oracle (e): " << converged << " of " << tried << " random starts converged ("
+            << redrawn << " redrawn); iterations mean " << total_iterations / tried
+            << ", worst converged " << worst_iterations << "; worst |K + 1| " << worst_dk
+            << ", worst |dR|/R " << worst_dr << "; mean run " << 1e3 * total_time / tried
+            << " ms, slowest " << 1e3 * worst_time << " ms\n";
+  EXPECT_GE(converged, 95);
 }
 
 // (d) The best-form thin singlet under Seidel's spherical aberration: a thin lens in air, object

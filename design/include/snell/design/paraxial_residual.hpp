@@ -19,7 +19,9 @@
 //   Δ(u/n) = u′/n′ − u/n; a = k c³/8 + A4 is the surface's quartic sag coefficient beyond the
 //   sphere's (z = c r²/2 + (1 + k) c³ r⁴/8 + A4 r⁴ + …), the aspheric correction to S_I. Units mm;
 //   S_I > 0 is under-corrected (a positive singlet), and the transverse third-order spherical
-//   aberration of the marginal ray on the paraxial image plane is −S_I / (2 n′ u′).
+//   aberration of the marginal ray on the paraxial image plane is S_I / (2 n′ u′) with u′ = dy/dz
+//   as in the trace above (Welford's −S_I / (2 n′ u′) takes u′ = −dy/dz; tested for a mirror in
+//   tests/design/lens_design_test.cpp, SeidelSphericalOfAMirror).
 #include <snell/core/real_ray.hpp>
 #include <snell/core/scalar.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
