@@ -116,6 +116,8 @@ LensFile read_neutral_lens(const std::string& path) {
     for (const auto& [name, g] : j.at("glasses").items()) media.emplace(name, glass(name, g, path));
   const nlohmann::json& surfaces = field(j, "surfaces", path, "lens");
   if (!surfaces.is_array() || surfaces.empty()) fail(path, "surfaces: not a non-empty array");
+  std::string current = "AIR";  // the medium the light is in (a mirror reflects back into it)
+  double direction = 1;          // along z: −1 after an odd number of mirrors
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const std::string where = "surfaces[" + std::to_string(i) + "] (surface " + std::to_string(i + 1) + ")";
     const nlohmann::json& s = surfaces[i];
@@ -123,10 +125,10 @@ LensFile read_neutral_lens(const std::string& path) {
     // A misspelt key would silently change the lens: every key of a surface must be known.
     for (const auto& [key, value] : s.items()) {
       static const char* const known[] = {"radius_mm", "conic", "thickness_mm", "semi_diameter_mm",
-                                          "medium_after", "aspheric"};
+                                          "medium_after", "aspheric", "mirror"};
       if (std::find(std::begin(known), std::end(known), key) == std::end(known))
         fail(path, where + ": unknown field '" + key +
-                       "' (known: radius_mm, conic, thickness_mm, semi_diameter_mm, medium_after, aspheric)");
+                       "' (known: radius_mm, conic, thickness_mm, semi_diameter_mm, medium_after, aspheric, mirror)");
     }
     SequentialSurface surface;
     const nlohmann::json& radius = field(s, "radius_mm", path, where);
@@ -146,13 +148,31 @@ LensFile read_neutral_lens(const std::string& path) {
       for (double a : surface.aspheric)
         if (!std::isfinite(a)) fail(path, where + ".aspheric holds a non-finite number");
     }
-    const nlohmann::json& medium = field(s, "medium_after", path, where);
-    const auto found = medium.is_string() ? media.find(medium.get<std::string>()) : media.end();
-    if (found == media.end()) fail(path, where + ".medium_after " + medium.dump() + " is not AIR or a listed glass");
-    surface.medium_after = found->second;
-    if (found->first != "AIR" && !(surface.thickness > 0))
-      fail(path, where + ".thickness_mm " + s.at("thickness_mm").dump() + " inside " + medium.dump() +
-                     " is not positive (a glass between two surfaces needs a positive thickness)");
+    // snell's extension: "mirror": true, a reflecting surface. The light returns into the medium
+    // before it (AIR before surface 1), so medium_after may be left out, or must name that medium;
+    // from here on it travels the other way along z (thicknesses negative after an odd number).
+    if (s.contains("mirror")) {
+      if (!s.at("mirror").is_boolean()) fail(path, where + ".mirror is not true or false");
+      surface.mirror = s.at("mirror").get<bool>();
+    }
+    if (surface.mirror) {
+      if (s.contains("medium_after") && s.at("medium_after") != current)
+        fail(path, where + ".medium_after " + s.at("medium_after").dump() + " of a mirror is not the medium before it (\"" +
+                       current + "\"): the reflected light returns into the medium it came in");
+      surface.medium_after = media.at(current);
+      direction = -direction;
+    } else {
+      const nlohmann::json& medium = field(s, "medium_after", path, where);
+      const auto found = medium.is_string() ? media.find(medium.get<std::string>()) : media.end();
+      if (found == media.end()) fail(path, where + ".medium_after " + medium.dump() + " is not AIR or a listed glass");
+      surface.medium_after = found->second;
+      current = found->first;
+    }
+    if (current != "AIR" && !(direction * surface.thickness > 0))
+      fail(path, where + ".thickness_mm " + s.at("thickness_mm").dump() + " inside \"" + current + "\" is " +
+                     (direction > 0 ? "not positive (a glass between two surfaces needs a positive thickness)"
+                                    : "not negative (after an odd number of mirrors the light travels towards −z: "
+                                      "a glass between two surfaces needs a negative thickness)"));
     file.lens.surfaces.push_back(surface);
   }
   if (file.stop_surface < 1 || file.stop_surface > static_cast<int>(surfaces.size()))
@@ -170,6 +190,9 @@ std::vector<SceneObject> lens_solids(const LensFile& file) {
   double z = 0;
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
     const SequentialSurface& s = lens.surfaces[i];
+    if (s.mirror)
+      refuse(i, "a mirror does not make a solid (lens_solids makes refracting singlets only; the "
+                "non-sequential scene has no mirror material)");
     if (s.medium_after.index(wl) != n_ambient) {
       if (i + 1 >= lens.surfaces.size())
         refuse(i, "a glass after the last surface does not make a solid");

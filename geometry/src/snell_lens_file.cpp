@@ -223,6 +223,12 @@ SnellLens read(const std::string& path) {
   int aperture_line = 0, stop_line = 0;
   enum class State { system, table, done } state = State::system;
   int object_line = 0, image_line = 0, fields_line = 0;
+  // Walking the table: the medium the light is in (a mirror reflects back into it), whether it is a
+  // glass (its gap must have a length in the light's direction) and the light's direction along z.
+  Medium table_medium;
+  bool table_glass = false;
+  std::string table_glass_token;
+  double direction = 1;
 
   for (std::size_t li = 1; li < lines.size(); ++li) {
     const Line& l = lines[li];
@@ -265,10 +271,25 @@ SnellLens read(const std::string& path) {
         s.curvature = R == 0 ? 0.0 : 1 / R;
       }
       s.thickness = r.number(l, l.tokens[c + 1], where + " thickness");
-      s.medium_after = medium_token(r, l, l.tokens[c + 2], glasses);
-      if (const std::string m = lower(l.tokens[c + 2]); m != "air" && m != "vacuum" && !(s.thickness > 0))
-        r.fail(l, where + ": thickness " + l.tokens[c + 1] + " inside '" + l.tokens[c + 2] +
-                      "' is not positive (a glass between two surfaces needs a positive thickness)");
+      // MEDIUM `mirror`: a reflecting surface; the light returns into the medium before it (the
+      // previous surface's, or the object's), and travels the other way along z from here on.
+      if (lower(l.tokens[c + 2]) == "mirror") {
+        s.mirror = true;
+        s.medium_after = table_medium;
+        direction = -direction;
+      } else {
+        s.medium_after = medium_token(r, l, l.tokens[c + 2], glasses);
+        const std::string m = lower(l.tokens[c + 2]);
+        table_glass = m != "air" && m != "vacuum", table_glass_token = l.tokens[c + 2];
+        table_medium = s.medium_after;
+      }
+      // A glass gap has a positive length: thickness > 0 while the light travels along +z, < 0
+      // after an odd number of mirrors (Zemax's convention).
+      if (table_glass && !(direction * s.thickness > 0))
+        r.fail(l, where + ": thickness " + l.tokens[c + 1] + " inside '" + table_glass_token + "' is " +
+                      (direction > 0 ? "not positive (a glass between two surfaces needs a positive thickness)"
+                                     : "not negative (after an odd number of mirrors the light travels towards "
+                                       "−z: a glass between two surfaces needs a negative thickness)"));
       if (columns > 3) {
         s.semi_diameter = r.number(l, l.tokens[c + 3], where + " semi-diameter");
         if (s.semi_diameter < 0) r.fail(l, where + ": semi-diameter " + l.tokens[c + 3] + " is negative (0 is unlimited)");
@@ -350,8 +371,8 @@ SnellLens read(const std::string& path) {
       Medium m = glass_line(r, l);
       const std::string& name = l.tokens[1];
       const std::string low = lower(name);
-      if (low == "air" || low == "vacuum" || low == "stop" || low.rfind("n=", 0) == 0)
-        r.fail(l, "glass: '" + name + "' is reserved (air, vacuum, stop, n=…)");
+      if (low == "air" || low == "vacuum" || low == "stop" || low == "mirror" || low.rfind("n=", 0) == 0)
+        r.fail(l, "glass: '" + name + "' is reserved (air, vacuum, stop, mirror, n=…)");
       if (!glasses.emplace(name, std::move(m)).second) r.fail(l, "glass " + name + " defined twice");
     } else if (key == "object") {
       // object infinity [MEDIUM]   or   object DISTANCE [MEDIUM]  (mm from the object plane to surface 1)
@@ -364,6 +385,7 @@ SnellLens read(const std::string& path) {
       }
       if (l.tokens.size() > 3) r.fail(l, "object: 'object DISTANCE|infinity [MEDIUM]' takes at most one medium");
       if (l.tokens.size() == 3) z.file.lens.object_medium = medium_token(r, l, l.tokens[2], glasses);
+      table_medium = z.file.lens.object_medium;
       state = State::table, object_line = l.number;
     } else if (key == "image") {
       r.fail(l, "'image' before 'object': the surface table starts with 'object infinity'");
@@ -530,11 +552,19 @@ std::string format_snell_lens(const SnellLens& z) {
     if (!std::isfinite(x)) throw InvalidInput(who + what + " is not finite");
     return num(x);
   };
+  const Medium* before = &f.lens.object_medium;
   for (std::size_t i = 0; i < f.lens.surfaces.size(); ++i) {
     const SequentialSurface& s = f.lens.surfaces[i];
     const std::string where = "surface " + std::to_string(i + 1);
     char buf[256];
-    const std::string medium = w.token(s.medium_after);
+    // A mirror is written `mirror`, which reads back as the medium before it: only a medium of the
+    // same formula (the same index at every wavelength) can be written so.
+    if (s.mirror && !same_formula(s.medium_after, *before))
+      throw InvalidInput(who + where + " is a mirror whose medium_after '" + s.medium_after.name() +
+                         "' is not the medium before it ('" + before->name() +
+                         "'): the reflected light returns into the medium it came in");
+    const std::string medium = s.mirror ? std::string("mirror") : w.token(s.medium_after);
+    before = &s.medium_after;
     if (!std::isfinite(s.curvature)) throw InvalidInput(who + where + " curvature is not finite");
     const std::string radius = radius_text(s.curvature);
     std::snprintf(buf, sizeof buf, "%-5s %-24s %-24s %-10s %-24s %s",

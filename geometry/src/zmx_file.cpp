@@ -190,6 +190,7 @@ struct Surface {
   std::optional<double> thickness;  // nullopt: INFINITY (or no DISZ: thickness_line == 0)
   int thickness_line = 0;
   std::optional<Medium> medium;     // nullopt: air (no GLAS)
+  bool mirror = false;              // GLAS MIRROR
   double semi_diameter = 0;
   std::vector<std::pair<int, double>> parm;  // (n, value)
   std::vector<int> parm_lines;
@@ -290,7 +291,7 @@ ZmxLens read(const std::string& path) {
             r.fail(l, std::string("GLAS ___BLANK: ") + e.what());
           }
         } else if (name == "MIRROR") {
-          r.fail(l, "GLAS MIRROR: mirrors are not read (refracting surfaces only)");
+          s.mirror = true;  // the medium after it is the one before it (set below)
         } else if (name == "AIR") {
           s.medium = air();
         } else {
@@ -382,6 +383,12 @@ ZmxLens read(const std::string& path) {
   if (object.medium) z.file.lens.object_medium = *object.medium;
 
   z.file.stop_surface = 0;
+  // Walking the surfaces: the medium the light is in (GLAS MIRROR reflects back into it), whether it
+  // is a glass, and the light's direction along z (Zemax's convention: towards −z after an odd
+  // number of mirrors, with negative thicknesses).
+  Medium current = z.file.lens.object_medium;
+  bool in_glass = false;
+  double direction = 1;
   for (std::size_t i = 1; i + 1 < surfaces.size(); ++i) {
     const Surface& s = surfaces[i];
     if (s.thickness_line == 0) r.fail_at(s.line, "SURF " + std::to_string(i) + " has no DISZ (thickness)");
@@ -390,11 +397,21 @@ ZmxLens read(const std::string& path) {
     out.curvature = s.curvature;
     out.conic = s.conic;
     out.thickness = *s.thickness;
-    out.medium_after = s.medium ? *s.medium : air();
-    if (s.medium && s.medium->name() != air().name() && !(out.thickness > 0))
+    if (s.mirror) {
+      out.mirror = true;
+      out.medium_after = current;
+      direction = -direction;
+    } else {
+      out.medium_after = s.medium ? *s.medium : air();
+      in_glass = s.medium && s.medium->name() != air().name();
+      current = out.medium_after;
+    }
+    if (in_glass && !(direction * out.thickness > 0))
       r.fail_at(s.thickness_line, "DISZ " + format_number(out.thickness) + " on SURF " + std::to_string(i) +
-                                      " inside glass '" + s.medium->name() +
-                                      "' is not positive (a glass between two surfaces needs a positive thickness)");
+                                      " inside glass '" + current.name() + "' is " +
+                                      (direction > 0 ? "not positive (a glass between two surfaces needs a positive thickness)"
+                                                     : "not negative (after an odd number of mirrors the light travels "
+                                                       "towards −z: a glass between two surfaces needs a negative thickness)"));
     out.semi_diameter = s.semi_diameter;
     // EVENASPH: PARM 2 … 8 are the coefficients of r⁴ … r¹⁶ (SequentialSurface::aspheric,
     // A4 … A16); PARM 1, an r² term, duplicates the curvature and is refused unless 0.
@@ -595,6 +612,7 @@ std::string format_zmx(const ZmxLens& z) {
   const std::string object_glas = glas_line(f.lens.object_medium, who, "the object medium");
   if (!object_glas.empty()) out += "  " + object_glas + "\n";
   out += "  DIAM 0 0 0 0 1 \"\"\n";
+  std::string glas_before = object_glas;  // the medium the light is in: a mirror returns into it
   for (std::size_t i = 0; i < f.lens.surfaces.size(); ++i) {
     const SequentialSurface& s = f.lens.surfaces[i];
     const std::string where = "surface " + std::to_string(i + 1);
@@ -612,7 +630,16 @@ std::string format_zmx(const ZmxLens& z) {
     }
     out += "  DISZ " + finite(s.thickness, where + " thickness") + "\n";
     const std::string glas = glas_line(s.medium_after, who, where);
-    if (!glas.empty()) out += "  " + glas + "\n";
+    if (s.mirror) {
+      // GLAS MIRROR reads back as the medium before the mirror: only that medium can be written.
+      if (glas != glas_before)
+        throw InvalidInput(who + where + " is a mirror whose medium_after '" + s.medium_after.name() +
+                           "' is not the medium before it: the reflected light returns into the medium it came in");
+      out += "  GLAS MIRROR 0 0 0 0 0 0 0 0 0 0\n";
+    } else {
+      if (!glas.empty()) out += "  " + glas + "\n";
+      glas_before = glas;
+    }
     const std::string sd = finite(s.semi_diameter, where + " semi-diameter");
     out += s.semi_diameter > 0 ? "  DIAM " + sd + " 1 0 0 1 \"\"\n" : "  DIAM 0 0 0 0 1 \"\"\n";
   }

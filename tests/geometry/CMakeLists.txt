@@ -29,3 +29,6 @@ target_compile_definitions(snell_lens_file_test PRIVATE SNELL_LENS_TEST_DATA="${
 # The bad-input catalogue of issue 8 §3 (docs/RELIABILITY.md): every reader, one row per bad file.
 snell_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS snell::geometry)
 target_compile_definitions(bad_input_test PRIVATE SNELL_GEOMETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# Mirrors in the three lens forms: data/cassegrain_f10.{lens,zmx,json}, round trips, errors.
+snell_add_test(mirror_lens_file_test SOURCES mirror_lens_file_test.cpp LIBS snell::geometry)
+target_compile_definitions(mirror_lens_file_test PRIVATE SNELL_MIRROR_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

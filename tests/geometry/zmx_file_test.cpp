@@ -244,8 +244,11 @@ TEST(ZmxFile, ErrorsNameTheFileAndLine) {
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FTYP 2: only field types 0 (angle in degrees) and 1");
   p = variant("xfield.zmx", "XFLN", "XFLN 0 1 0", &line);
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": XFLN: field 2 has x angle 1");
+  // GLAS MIRROR is read now (mirror_lens_file_test.cpp has its errors): surface 1 becomes a mirror
+  // in air, the medium before it, with the air gap 3.6 towards −z.
   p = variant("mirror.zmx", "GLAS", "GLAS MIRROR 0 0", &line);
-  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": GLAS MIRROR");
+  EXPECT_EQ(message(p), "no exception");
+  EXPECT_TRUE(snell::read_zmx_lens(p).lens.surfaces[0].mirror);
   p = variant("mode.zmx", "MODE", "MODE NSC", &line);
   EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": MODE NSC");
   p = variant("nodisz.zmx", "DISZ 3.6", "");

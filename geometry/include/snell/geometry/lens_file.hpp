@@ -5,7 +5,10 @@
 // Read: units "mm"; glasses by formula "sellmeier" (n² = 1 + Σ B λ²/(λ² − C), C in µm²) or
 // "polynomial_n2" (n² = Σ A λ^p); "AIR" is n = 1 exactly; surfaces with radius_mm (0 or null:
 // flat), conic, thickness_mm, medium_after, semi_diameter_mm, and (snell's extension) aspheric:
-// [A4, A6, … A16], at most 7, added to the conic sag (SequentialSurface::aspheric); wavelength_nm,
+// [A4, A6, … A16], at most 7, added to the conic sag (SequentialSurface::aspheric), and (snell's
+// extension) "mirror": true, a reflecting surface whose medium_after may be left out (it is the
+// medium before it; if given it must name that medium; thicknesses after an odd number of mirrors
+// are negative, a glass's then < 0); wavelength_nm,
 // the entrance-pupil diameter, field angles ("y_deg") or (snell's extension) object heights
 // ("y_mm"), the stop surface, an object at infinity or (snell's extension) at "distance_mm". A surface key
 // that is not one of these is an error (a misspelling must not change the lens); anything else that
@@ -42,7 +45,7 @@ LensFile read_neutral_lens(const std::string& path);
 /// vertex at surface i's z, filled with surface i's medium_after and named "element 1", "element
 /// 2", … in order. Only singlets in air: throws snell::InvalidInput naming file.name and the
 /// surface for a cemented group (two glasses in a row), a glass after the last surface, aspheric
-/// terms (LensShape is a conic), or a shape AnalyticSolid refuses (its message).
+/// terms (LensShape is a conic), a mirror, or a shape AnalyticSolid refuses (its message).
 std::vector<SceneObject> lens_solids(const LensFile& file);
 
 }  // namespace snell

@@ -19,6 +19,8 @@
 //         …
 //   image
 //
+// A mirror is the MEDIUM `mirror` (the light returns into the medium before it; after an odd
+// number of mirrors it travels towards −z and the thicknesses are negative, as in Zemax).
 // The grammar, every keyword and every message are in docs/LENS_FILES.md ("snell's lens format").
 // Every error throws snell::InvalidInput as "FILE:LINE: what" ("FILE: what" for what no one line
 // says, e.g. a missing aperture).

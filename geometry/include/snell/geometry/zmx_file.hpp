@@ -8,7 +8,9 @@
 // DIAM, STOP), the object at infinity (DISZ INFINITY on SURF 0) or at a finite distance (its DISZ),
 // ENPD or FNUM (converted with the paraxial EFL at the primary wavelength), WAVL/WWGT or WAVM with
 // PWAV, YFLN/XFLN fields with FTYP 0 (angles) or 1 (object heights), UNIT MM. Glasses by snell's catalogue name (snell::material) or as a model glass
-// `GLAS ___BLANK 1 0 n_d V_d …` (a two-term Cauchy fitted to n_d and V_d, model_glass() below).
+// `GLAS ___BLANK 1 0 n_d V_d …` (a two-term Cauchy fitted to n_d and V_d, model_glass() below);
+// `GLAS MIRROR` a mirror (SequentialSurface::mirror, Zemax's convention: the medium after it is the
+// one before it, and the thicknesses after an odd number of mirrors are negative).
 // Files may be ASCII/UTF-8 (with or without a BOM) or UTF-16 (LE or BE, with a BOM, as Zemax
 // writes them; LE without a BOM is recognised too). Anything else — an unknown keyword, a number
 // that does not parse, a missing surface, a unit other than MM, an unknown glass — throws
