@@ -761,7 +761,8 @@ int design_main(Args command_line) {
       surfaces.push_back({{"curvature_per_mm", s.curvature},
                           {"radius_mm", s.curvature == 0 ? nlohmann::json() : nlohmann::json(1 / s.curvature)},
                           {"conic", s.conic}, {"aspheric", s.aspheric}, {"thickness_mm", s.thickness},
-                          {"medium_after", s.medium_after.name()}, {"semi_diameter_mm", s.semi_diameter}});
+                          {"medium_after", s.medium_after.name()}, {"mirror", s.mirror},
+                          {"semi_diameter_mm", s.semi_diameter}});
     nlohmann::json out = {
         {"lens", path}, {"name", file.name}, {"variables", vars}, {"operands", ops},
         {"merit", {{"kind", ray_weight > 0 ? "rms_spot_radius" : "operands_only"}, {"wavelength_um", wl},

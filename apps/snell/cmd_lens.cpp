@@ -162,7 +162,8 @@ int lens_main(Args args) {
         const SequentialSurface& s = file.lens.surfaces[i];
         std::printf("  %4zu  %13.6g  %8.4g  %13.6g  %-16s %9.6f  %9.4g\n", i + 1,
                     s.curvature == 0 ? INFINITY : 1 / s.curvature, s.conic, s.thickness,
-                    s.medium_after.name().c_str(), s.medium_after.index(wl), s.semi_diameter);
+                    s.mirror ? "mirror" : s.medium_after.name().c_str(), s.medium_after.index(wl),
+                    s.semi_diameter);
       }
       std::printf("\n  EFL %.12g mm   BFL %.12g mm   paraxial focus at z = %.12g mm\n", p.efl, p.bfl, p.z_image);
       if (finite_object)

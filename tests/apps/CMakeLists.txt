@@ -246,6 +246,13 @@ if(SNELL_BUILD_GEOMETRY)
             -DOUTPUT=${out}/lens_finite.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"object_height_mm\":20\\.0,\"polychromatic\".*\"object_distance_mm\":300\\.0.*\"ray_aiming\":true"
             -P ${run_snell})
+  # A Cassegrain telescope (tests/geometry/data; mirror_lens_file_test checks it): two mirrors, the
+  # closed-form f = 1000 mm with the image 100 mm behind the primary, a perfect axial image.
+  add_test(NAME snell_lens_mirror_cassegrain
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens
+            -DARG=${lens_data}/cassegrain_f10.lens -DOUTPUT=${out}/lens_cassegrain.txt -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=1 +-400 +-1 +-150  mirror .*EFL 1000 mm   BFL 250 mm   paraxial focus at z = 100 mm.*\n  0 deg +[0-9]+ .* 0\\.0000000000  0\\.0000000000\n"
+            -P ${run_snell})
   add_test(NAME snell_lens_write_lens
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${singlet}
             "-DOPTION=--write-lens;${out}/singlet_from_json.lens" -DOUTPUT=${out}/lens_write_lens.txt
@@ -337,6 +344,22 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
             "-DOPTION=--vary;2:conic:-3:0;--efl;100;--field;0" -DOUTPUT=${out}/design_oracle_b.txt -DEXPECT_RC=0
             "-DSTDOUT_REGEX=2:conic \\[-3, 0\\] +0 +-2\\.2(50000000000|49999999999)[0-9]*\n.*RMS spot radius mm +[0-9.]+e-0[0-9] +[0-9.]+e-1[0-9]\n +EFL mm +100 +100\n.*\n  0 deg +[0-9.]+e-01 +[0-9.]+e-1[0-9] .*convergence after"
             -P ${run_snell})
+  # Oracle (e) from the command line: a spherical mirror (data/spherical_mirror_f5.lens) bent into
+  # the paraboloid with its focus on z = -100 (R = -200, conic -1 to ~1e-13, RMS at the rounding
+  # floor); the result is written and snell lens reads it back as a perfect mirror.
+  add_test(NAME snell_design_mirror_paraboloid
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/spherical_mirror_f5.lens
+            "-DOPTION=--vary;1:curvature;--vary;1:conic;--image-z;-100;--json;--out;${out}/mirror_paraboloid"
+            -DOUTPUT=${out}/design_mirror.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"efl_after_mm\":(100\\.0|99\\.9999999999)[0-9]*,.*\"final_rms_mm\":[0-9.]+e-1[0-9],.*\"surfaces\":\\[\\{\"aspheric\":\\[\\],\"conic\":-(0\\.99999999999|1\\.00000000000)[0-9]*,.*\"mirror\":true,\"radius_mm\":-(200\\.0000000000|199\\.999999999)[0-9]*,.*\"termination\":\"convergence\""
+            "-DEXPECT_FILES=${out}/mirror_paraboloid.lens;${out}/mirror_paraboloid.zmx" -P ${run_snell})
+  set_tests_properties(snell_design_mirror_paraboloid PROPERTIES FIXTURES_SETUP snell_mirror_written)
+  add_test(NAME snell_design_mirror_reads_back
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=lens -DARG=${out}/mirror_paraboloid.zmx
+            -DOUTPUT=${out}/design_mirror_back.txt -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=1 +-200 +-1 +-100  mirror .*EFL 100 mm   BFL -100 mm   paraxial focus at z = -100 mm.*\n  0 deg +1261 .* 0\\.0000000000  0\\.0000000000\n"
+            -P ${run_snell})
+  set_tests_properties(snell_design_mirror_reads_back PROPERTIES FIXTURES_REQUIRED snell_mirror_written)
   set(design_out ${out}/design_oracle_b_out)
   set(design_pictures ${out}/design_spot-before.png ${out}/design_spot-after.png)
   add_test(NAME snell_design_out
