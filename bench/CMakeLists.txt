@@ -72,7 +72,7 @@ if(TARGET snell::geometry)
   endif()
 endif()
 
-# design_bench: time to converge for the lens-design oracles (a)-(d) and the achromat run, one
+# design_bench: time to converge for the lens-design oracles (a)-(e) and the achromat run, one
 # thread (docs/BENCHMARKS.md, "Lens design"). Its --quick run is a CTest smoke test: every case
 # must converge to its criterion (speed is not checked: the machine is shared).
 if(TARGET snell::design)

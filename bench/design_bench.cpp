@@ -1,4 +1,4 @@
-// design_bench — time to converge for the lens-design oracles and the achromat run (issue 6 §6).
+// design_bench — time to converge for the lens-design oracles (a)–(e) and the achromat run (issue 6 §6).
 //
 //   design_bench [--quick] [--repeats N]
 //
@@ -115,6 +115,22 @@ std::vector<Case> cases() {
       const double dq = std::fabs((c1 + c2) / (c1 - c2) - want) / want;
       std::snprintf(text, size, "Δq/q %.1e", dq);
       return d.summary.IsSolutionUsable() && dq <= 1e-7;
+    };
+    out.push_back(c);
+  }
+  {  // (e) a paraboloid mirror: f = 100, image plane z = −100, K = −1, R = −200, from the sphere R = −300
+    const double f = 100;
+    Case c{"(e) paraboloid mirror, from R=-300", {}, {}, {}, 0};
+    snell::SequentialSurface m = surface(-1 / 300.0, 0, -f, Medium());
+    m.mirror = true;
+    c.problem.lens.surfaces = {m};
+    c.problem.variables = {{1, LensParameter::curvature}, {1, LensParameter::conic}};
+    c.problem.merit.epd = 20, c.problem.merit.z_image = -f;
+    c.check = [=](const snell::LensDesign& d, char* text, std::size_t size) {
+      const double dk = std::fabs(d.lens.surfaces[0].conic + 1);
+      const double dr = std::fabs(1 / d.lens.surfaces[0].curvature + 2 * f) / (2 * f);
+      std::snprintf(text, size, "ΔK %.1e, ΔR/R %.1e", dk, dr);
+      return d.summary.IsSolutionUsable() && dk <= 1e-8 && d.summary.final_rms <= 1e-9 * f;
     };
     out.push_back(c);
   }
