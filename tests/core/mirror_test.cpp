@@ -196,6 +196,29 @@ TEST(MirrorRealRay, SphericalMirrorAberrationIsTheExactGeometry) {
   }
 }
 
+TEST(MirrorRealRay, SphericalMirrorWavefrontIsSeidelW040) {
+  // The spherical mirror (stop on it, object at infinity) departs from the paraboloid of the same
+  // vertex curvature by its r⁴/(8ρ³) sag term; reflection doubles it, so Welford's W040 = S_I/8 =
+  // h⁴/(4ρ³) (S_I = 2h⁴/ρ³). This OPD is minus Welford's W (docs/LENSES.md): under-corrected, the
+  // rim ray has OPD −W040 against the chief ray on the paraxial image plane, and the RMS after
+  // piston removal is |W040|·2/(3√5). At F/10 (h = 10, ρ = 200): W040 = 3.1e-4 mm ≈ 0.53 waves;
+  // the higher orders are ~(h/ρ)² ≈ 2.5e-3 relative of it (measured: the rim 1.3e-3, the RMS
+  // 1.2e-3 below the third order), so 5e-3 tolerances.
+  SequentialLens lens;
+  lens.surfaces = {mirror(1 / kRadius, 0, -kFocal)};
+  const double h = 10, rho = -kRadius;
+  const snell::Beam beam(lens, kWavelength, snell::Field::angle(0), 2 * h);
+  const double w040 = h * h * h * h / (4 * rho * rho * rho) / (kWavelength * 1e-3);  // waves
+  std::vector<snell::PupilPoint> pupil = snell::gaussian_quadrature(8, 12);
+  const snell::WavefrontFigures w = snell::wavefront_error(lens, beam, pupil);
+  EXPECT_NEAR(w.rms_waves, w040 * 2 / (3 * std::sqrt(5.0)), 5e-3 * w040 * 2 / (3 * std::sqrt(5.0))) << w;
+  const snell::WavefrontFigures rim = snell::wavefront_error(lens, beam, {{0, 1, 1}, {0, 0, 1}});
+  ASSERT_TRUE(rim.samples[0].arrived);
+  EXPECT_NEAR(rim.samples[0].opd_waves, -w040, 5e-3 * w040) << rim;
+  std::cout << "spherical mirror F/10: W040 " << w040 << " waves; rim OPD " << rim.samples[0].opd_waves
+            << ", RMS " << w.rms_waves << " (Seidel " << w040 * 2 / (3 * std::sqrt(5.0)) << ")\n";
+}
+
 TEST(MirrorRealRay, PlaneMirrorReversesTheZComponent) {
   SequentialLens lens;
   lens.surfaces = {mirror(0, 0, -50)};
