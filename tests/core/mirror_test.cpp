@@ -219,6 +219,33 @@ TEST(MirrorRealRay, SphericalMirrorWavefrontIsSeidelW040) {
             << ", RMS " << w.rms_waves << " (Seidel " << w040 * 2 / (3 * std::sqrt(5.0)) << ")\n";
 }
 
+TEST(MirrorRealRay, RaysTowardsMinusZMeetTheVertexSheet) {
+  // After a mirror rays travel towards −z. A line meets a sphere twice; the root is the one on
+  // the sheet through the vertex whichever way it travels, also from beyond the centre of
+  // curvature, where the root continuous with the vertex plane's is the far sheet's. Sphere c > 0
+  // (centre at z = R = 50), rays from z = 3R going −z, on and off the axis, and from z = −R going
+  // −z (the vertex sheet behind them: a virtual segment, t < 0).
+  const SequentialSurface s = surface(1 / 50.0, 0, 0, Medium());
+  const double R = 50;
+  for (const double y : {0.0, 10.0, -30.0}) {
+    for (const double z0 : {3 * R, -R, 0.5 * R}) {
+      const Vec3d p{0, y, z0}, d{0, 0, -1};
+      const auto hit = snell::intersect_surface(s, p, d);
+      ASSERT_TRUE(hit.has_value());
+      const double want_z = R - std::sqrt(R * R - y * y);  // the near (vertex) sheet
+      EXPECT_NEAR(hit->point.z, want_z, 1e-13 * R) << "y " << y << ", from z " << z0;
+      EXPECT_NEAR(hit->t, z0 - want_z, 1e-13 * R);
+    }
+  }
+  // A skew ray towards −z: the hit lies on the sphere's vertex sheet.
+  const Vec3d p{3, -4, 2 * R}, d = snell::normalized(Vec3d{0.1, 0.2, -1});
+  const auto hit = snell::intersect_surface(s, p, d);
+  ASSERT_TRUE(hit.has_value());
+  const double r2 = hit->point.x * hit->point.x + hit->point.y * hit->point.y;
+  EXPECT_NEAR(hit->point.z, snell::sag(s, std::sqrt(r2)), 1e-13 * R);
+  EXPECT_LT(hit->point.z, R);
+}
+
 TEST(MirrorRealRay, PlaneMirrorReversesTheZComponent) {
   SequentialLens lens;
   lens.surfaces = {mirror(0, 0, -50)};
