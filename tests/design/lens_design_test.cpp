@@ -970,6 +970,31 @@ TEST(OptimizeLens, OracleParaboloidMirrorFromRandomStarts) {
   EXPECT_GE(converged, 95);
 }
 
+// A thickness variable after a mirror (negative): the classical Cassegrain — paraboloid primary
+// R1 = −400, hyperboloid secondary R2 = −125, K2 = −((m + 1)/(m − 1))² = −2.25 for m = 5 — images
+// the axial beam perfectly only with the secondary at z = −150 (then the image lies 250 mm behind
+// it, at z = +100, where the merit's plane is fixed). From the secondary 10 mm off (t1 = −140 or
+// −165) with K2 free too, the optimiser must bring both back: t1 to 1e-10 relative, K2 to 1e-8, RMS
+// ≤ 1e-9 f (f = 1000).
+TEST(OptimizeLens, CassegrainSecondarySpacingAndConicFromOffsets) {
+  for (const auto& [t1, k2] : {std::pair{-140.0, -2.0}, std::pair{-165.0, -2.6}}) {
+    snell::LensDesignProblem p;
+    SequentialSurface primary = surface(-1 / 400.0, -1, t1, Medium());
+    SequentialSurface secondary = surface(-1 / 125.0, k2, 250, Medium());
+    primary.mirror = secondary.mirror = true;
+    p.lens.surfaces = {primary, secondary};
+    p.variables = {{1, LensParameter::thickness}, {2, LensParameter::conic}};
+    p.merit.epd = 100, p.merit.z_image = 100;
+    const snell::LensDesign d = snell::optimize_lens(p);
+    std::cout << "Cassegrain, start t1 = " << t1 << ", K2 = " << k2 << ": t1 = "
+              << d.lens.surfaces[0].thickness << ", K2 = " << d.lens.surfaces[1].conic << "\n  "
+              << d.summary << '\n';
+    expect_converged(d, 1000);
+    EXPECT_LE(relative(d.lens.surfaces[0].thickness, -150), kRadiusRelativeTolerance);
+    EXPECT_LE(std::fabs(d.lens.surfaces[1].conic + 2.25), kConicTolerance);
+  }
+}
+
 // (d) The best-form thin singlet under Seidel's spherical aberration: a thin lens in air, object
 // at infinity, stop at the lens, has S_I = (h⁴φ³/4)[(n/(n−1))² + (n+2)/(n(n−1)²)(q − q*)² − n/(n+2)]
 // (Welford §7.5; conjugate factor −1), least at the shape factor q = (c1 + c2)/(c1 − c2) =
