@@ -2,7 +2,7 @@
 //
 // Three predicates, each a filter with a static error bound and a GMP fallback:
 //   edge     P(a, b) = det[a - o, b - o, d]            7 roundings per product term: |error| <= 8u Σ|terms|
-//   orient   num     = det[a - o, b - o, c - o]        the same structure:            8u Σ|terms|
+//   orient   num     = det[a - o, b - a, c - a]        the same structure:            8u Σ|terms|
 //   denom    den     = d · ((b - a) × (c - a))         6 roundings:                   8u Σ|terms|
 // (u = 2^-53; the bound is rounded up from Shewchuk's (7 + 56u)u so that evaluating it in double
 // is covered too, and an absolute 2^-1000 covers products that underflowed.) The crossing is at
@@ -229,8 +229,14 @@ std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& m
   const int s = e_ab.sign;  // the sign of den
 
   // t = num / den, filtered; where the filter cannot place t against t_min or t_max, exactly.
-  const Estimate num = det3(A, B, C);
-  const Estimate den = det3(b - a, c - a, d);
+  // num = det[a - o, b - o, c - o] is evaluated as det[a - o, b - a, c - a] (equal exactly, by
+  // linearity): its terms scale with the face's size, not with its distance from o, so a small
+  // face seen from afar loses no digits to cancellation (|A||B||C| would be ~10^5 times the
+  // value for a 1/100 face at distance 3). Each entry is still one rounded difference, so the
+  // same 8u Σ|terms| bound holds.
+  const Vec3d ab = b - a, ac = c - a;
+  const Estimate num = det3(A, ab, ac);
+  const Estimate den = det3(ab, ac, d);
   Hit hit;
   hit.face = face;
   hit.entering = s < 0;

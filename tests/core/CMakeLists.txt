@@ -4,7 +4,8 @@ find_package(Ceres REQUIRED CONFIG)
 snell_add_test(refraction_test SOURCES refraction_test.cpp
   LIBS snell::core nlohmann_json::nlohmann_json Ceres::ceres)
 snell_add_test(medium_test SOURCES medium_test.cpp LIBS snell::core Ceres::ceres)
-snell_add_test(intersect_test SOURCES intersect_test.cpp LIBS snell::core)
+# GMP: the exact rational t that intersect_test compares snell's t with.
+snell_add_test(intersect_test SOURCES intersect_test.cpp LIBS snell::core gmpxx gmp)
 snell_add_test(solid_test SOURCES solid_test.cpp LIBS snell::core)
 snell_add_test(camera_test SOURCES camera_test.cpp LIBS snell::core)
 if(SNELL_BUILD_GEOMETRY)  # uses geometry's mesh generators

@@ -5,9 +5,13 @@
 #include <snell/core/exactness.hpp>
 #include <snell/core/intersect.hpp>
 
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -121,6 +125,53 @@ TEST(Intersect, FarFromTheOriginTheSameDecisions) {
       for (std::uint32_t f = 0; f < 8; ++f) hits += snell::intersect(ray, m, f).has_value();
       EXPECT_EQ(hits, 1) << offset << " vertex " << v;
     }
+  }
+}
+
+// t of a small face seen from afar, against the exact rational t (GMP, independent of snell's
+// code): a face of size 0.01 (an icosphere(6) face is 0.013) from 3 units away, at offsets 0 to
+// 1e6, 2,000 random rays through it per offset. t must lie within its stated t_error of the exact
+// value, and be accurate: relative error ≤ 8u. Why 8u: t = num/den from two 3×3 determinants of
+// rounded differences, each with a relative error of a few u when its terms do not cancel; the
+// old form det[a − o, b − o, c − o] cancelled ~5 digits here and was off by up to 2e-11 (~1e5 u).
+TEST(Intersect, DistanceToASmallFaceFarAwayIsAccurate) {
+  constexpr double u = 0x1p-53;
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> unit(0, 1), sym(-1, 1);
+  for (double offset : {0.0, 1e3, 1e6}) {
+    const Vec3d centre{offset, offset, offset};
+    const TriangleMesh m{{centre + Vec3d{0.01, 0.002, 0}, centre + Vec3d{-0.004, 0.009, 0.001},
+                          centre + Vec3d{-0.003, -0.008, -0.002}},
+                         {{0, 1, 2}}};
+    double worst = 0;
+    int hits = 0;
+    for (int i = 0; i < 2000; ++i) {
+      // Aim at a random point inside the face from a random point at distance ~3.
+      double l1 = unit(rng), l2 = unit(rng);
+      if (l1 + l2 > 1) l1 = 1 - l1, l2 = 1 - l2;
+      const Vec3d target = m.vertices[0] + l1 * (m.vertices[1] - m.vertices[0]) + l2 * (m.vertices[2] - m.vertices[0]);
+      const Vec3d from = centre + Vec3d{sym(rng), sym(rng), 2 + unit(rng)};
+      const Ray ray{from, target - from};
+      const auto h = snell::intersect(ray, m, 0);
+      if (!h) continue;  // within an ulp or so of an edge: may miss, exactly
+      ++hits;
+      auto q = [](const Vec3d& v) { return std::array<mpq_class, 3>{v.x, v.y, v.z}; };
+      const auto o = q(ray.origin), d = q(ray.direction), a = q(m.vertices[0]), b = q(m.vertices[1]),
+                 c = q(m.vertices[2]);
+      auto sub = [](const auto& x, const auto& y) { return std::array<mpq_class, 3>{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+      auto cross3 = [](const auto& x, const auto& y) {
+        return std::array<mpq_class, 3>{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+      };
+      auto dot3 = [](const auto& x, const auto& y) { return mpq_class(x[0] * y[0] + x[1] * y[1] + x[2] * y[2]); };
+      const auto n = cross3(sub(b, a), sub(c, a));
+      const mpq_class t_exact = dot3(sub(a, o), n) / dot3(d, n);
+      const mpq_class diff = abs(mpq_class(h->t) - t_exact);
+      EXPECT_LE(cmp(diff, mpq_class(h->t_error)), 0) << "offset " << offset << " ray " << i;
+      worst = std::max(worst, diff.get_d() / h->t);
+    }
+    EXPECT_GT(hits, 1900) << offset;
+    EXPECT_LE(worst, 8 * u) << "offset " << offset;
+    std::cout << "offset " << offset << ": " << hits << " hits, largest relative t error " << worst / u << " u\n";
   }
 }
 
