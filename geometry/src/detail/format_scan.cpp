@@ -651,8 +651,15 @@ ScanResult scan_stl(std::string_view data) {
   LineReader lines(data);
   std::string_view line;
   std::size_t corners = 0;
+  std::size_t last_line = 0;     // the last line that holds anything, and its first word
+  std::string last_word;
   while (lines.next(line)) {
     const auto tok = split(line);
+    if (!tok.empty()) {
+      last_line = lines.number();
+      last_word.assign(tok[0]);
+      for (char& ch : last_word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    }
     if (tok.empty() || (tok[0] != "vertex" && tok[0] != "VERTEX")) continue;
     const std::string what = "triangle " + std::to_string(corners / 3) + ", corner " +
                              std::to_string(corners % 3);
@@ -670,7 +677,16 @@ ScanResult scan_stl(std::string_view data) {
     }
     ++corners;
   }
-  if (corners % 3 != 0) fail("truncated: " + std::to_string(corners) + " corners is not a whole number of triangles");
+  // A cut file: inside a facet, or between facets (then OpenMesh would read the triangles before
+  // the cut without a word), so an ASCII STL must end with its "endsolid" line.
+  if (corners % 3 != 0) {
+    fail(at_line(last_line) + "truncated: the file ends inside triangle " + std::to_string(corners / 3) +
+         ", after " + std::to_string(corners % 3) + " of its 3 corners");
+  }
+  if (last_word != "endsolid") {
+    fail(at_line(last_line) + "truncated: the file ends after " + std::to_string(corners / 3) +
+         " triangles without its 'endsolid' line");
+  }
   return r;
 }
 
