@@ -30,6 +30,7 @@ snell_add_library(geometry
     src/detail/format_scan.cpp   # snell's own pass over PLY/OBJ/OFF/STL: counts, exact coordinates
     src/detail/atomic_file.cpp   # temporary file + rename for the lens writers
     src/detail/lens_writing.cpp  # the checks both lens writers make
+    src/detail/lens_edges.cpp    # surfaces crossing inside a glass (readers, lens_solids)
     src/mesh_repair.cpp          # CGAL
     src/box.cpp
     src/cylinder.cpp

@@ -1,6 +1,8 @@
 #include <snell/core/error.hpp>
 #include <snell/geometry/lens_file.hpp>
 
+#include "detail/lens_edges.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -116,6 +118,7 @@ LensFile read_neutral_lens(const std::string& path) {
     for (const auto& [name, g] : j.at("glasses").items()) media.emplace(name, glass(name, g, path));
   const nlohmann::json& surfaces = field(j, "surfaces", path, "lens");
   if (!surfaces.is_array() || surfaces.empty()) fail(path, "surfaces: not a non-empty array");
+  std::vector<bool> glass_after;  // per surface: a glass (not AIR) fills the gap after it
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const std::string where = "surfaces[" + std::to_string(i) + "] (surface " + std::to_string(i + 1) + ")";
     const nlohmann::json& s = surfaces[i];
@@ -154,7 +157,12 @@ LensFile read_neutral_lens(const std::string& path) {
       fail(path, where + ".thickness_mm " + s.at("thickness_mm").dump() + " inside " + medium.dump() +
                      " is not positive (a glass between two surfaces needs a positive thickness)");
     file.lens.surfaces.push_back(surface);
+    glass_after.push_back(found->first != "AIR");
   }
+  for (std::size_t i = 0; i < file.lens.surfaces.size(); ++i)
+    if (const std::string crossing = glass_after[i] ? detail::edge_crossing(file.lens, i) : std::string();
+        !crossing.empty())
+      fail(path, "surfaces[" + std::to_string(i) + "] (surface " + std::to_string(i + 1) + "): " + crossing);
   if (file.stop_surface < 1 || file.stop_surface > static_cast<int>(surfaces.size()))
     fail(path, "stop_surface " + std::to_string(file.stop_surface) + " is not a surface number");
   return file;
@@ -184,23 +192,9 @@ std::vector<SceneObject> lens_solids(const LensFile& file) {
       shape.back = {b.curvature, b.conic};
       shape.thickness = s.thickness;
       shape.semi_diameter = std::max(s.semi_diameter, b.semi_diameter);
-      // Surfaces that cross before the edge: the thickness at the semi-diameter is the axial one
-      // plus the back's sag minus the front's. AnalyticSolid also samples the radii inside.
-      if (shape.thickness > 0 && shape.semi_diameter > 0) {
-        const double h = shape.semi_diameter, rho = h * h;
-        auto sag = [rho](const LensSurface& c) {
-          const double under = 1 - (1 + c.conic) * c.curvature * c.curvature * rho;
-          return under >= 0 ? c.curvature * rho / (1 + std::sqrt(under)) : std::nan("");
-        };
-        const double edge = s.thickness + sag(shape.back) - sag(shape.front);
-        if (std::isfinite(edge) && !(edge > 0)) {
-          std::ostringstream os;
-          os.precision(6);
-          os << "surfaces " << i + 1 << " and " << i + 2 << " cross: the edge thickness at height "
-             << h << " mm (the semi-diameter) is " << edge << " mm";
-          refuse(i, os.str());
-        }
-      }
+      // Surfaces that cross before the edge (the readers refuse these too, a LensFile built in
+      // code may still hold them). AnalyticSolid also samples the radii inside.
+      if (const std::string crossing = detail::edge_crossing(lens, i); !crossing.empty()) refuse(i, crossing);
       RigidTransform at;
       at.translation = {0, 0, z};
       const std::string name = "element " + std::to_string(out.size() + 1);

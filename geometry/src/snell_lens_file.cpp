@@ -5,6 +5,7 @@
 // on, the surface table up to `image`, after which only comments may follow. What only the whole
 // file shows (a missing aperture, wavelength, field) is checked at the end.
 #include "detail/atomic_file.hpp"
+#include "detail/lens_edges.hpp"
 #include "detail/lens_writing.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
@@ -221,6 +222,8 @@ SnellLens read(const std::string& path) {
   std::map<std::string, Medium> glasses;
   std::optional<double> epd, fnum;
   int aperture_line = 0, stop_line = 0;
+  std::vector<int> surface_lines;  // per surface: its line, and whether a glass fills the gap after it
+  std::vector<bool> glass_after;
   enum class State { system, table, done } state = State::system;
   int object_line = 0, image_line = 0, fields_line = 0;
 
@@ -277,6 +280,8 @@ SnellLens read(const std::string& path) {
       for (std::size_t i = c + 5; i < l.tokens.size(); ++i)
         s.aspheric.push_back(r.number(l, l.tokens[i], where + " A" + std::to_string(2 * (i - c - 5) + 4)));
       z.file.lens.surfaces.push_back(std::move(s));
+      surface_lines.push_back(l.number);
+      glass_after.push_back(lower(l.tokens[c + 2]) != "air" && lower(l.tokens[c + 2]) != "vacuum");
       continue;
     }
 
@@ -377,6 +382,10 @@ SnellLens read(const std::string& path) {
   if (state == State::system) r.fail("no 'object infinity' line: the surface table is missing");
   if (state == State::table) r.fail_at(last, "the file ends inside the surface table: no 'image' line");
   if (z.file.lens.surfaces.empty()) r.fail_at(image_line, "image: no surface between 'object' (line " + std::to_string(object_line) + ") and 'image'");
+  for (std::size_t i = 0; i < z.file.lens.surfaces.size(); ++i)
+    if (const std::string crossing = glass_after[i] ? detail::edge_crossing(z.file.lens, i) : std::string();
+        !crossing.empty())
+      r.fail_at(surface_lines[i], "surface " + std::to_string(i + 1) + ": " + crossing);
   if (z.wavelengths.empty()) r.fail("no 'wavelengths' line");
   if (z.file.fields.empty()) r.fail("no 'fields' line");
   if (std::isinf(z.file.lens.object_distance))

@@ -6,6 +6,7 @@
 // only the whole file shows (the surface sequence, the aperture, wavelengths, fields) and builds
 // the LensFile.
 #include "detail/atomic_file.hpp"
+#include "detail/lens_edges.hpp"
 #include "detail/lens_writing.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
@@ -367,9 +368,12 @@ ZmxLens read(const std::string& path) {
   }
 
   // ---- the surface sequence: SURF 0 the object, SURF 1 … N−1 the lens, SURF N the image ----------
-  if (surfaces.size() < 3)
-    r.fail("needs SURF 0 (object), at least one lens surface and the image surface; found " +
-           std::to_string(surfaces.size()) + " SURF block(s)");
+  if (surfaces.size() < 3) {
+    const std::string what = "needs SURF 0 (object), at least one lens surface and the image surface; found " +
+                             std::to_string(surfaces.size()) + " SURF block(s)";
+    if (lines.empty()) r.fail("the file is empty: " + what);
+    r.fail_at(lines.back().number, "the file ends here: " + what);  // a cut file: where it stops
+  }
   const Surface& object = surfaces.front();
   if (object.thickness_line == 0)
     r.fail_at(object.line, "SURF 0 (the object) has no DISZ: write DISZ INFINITY");
@@ -417,6 +421,13 @@ ZmxLens read(const std::string& path) {
       z.file.stop_surface = static_cast<int>(i);
     }
     z.file.lens.surfaces.push_back(out);
+  }
+  // Surfaces crossing inside a glass: said at the glass's DISZ (lens surface k is SURF k + 1).
+  for (std::size_t k = 0; k < z.file.lens.surfaces.size(); ++k) {
+    const Surface& s = surfaces[k + 1];
+    if (!s.medium || s.medium->name() == air().name()) continue;
+    if (const std::string crossing = detail::edge_crossing(z.file.lens, k); !crossing.empty())
+      r.fail_at(s.thickness_line, "SURF " + std::to_string(k + 1) + ": " + crossing);
   }
   if (z.file.stop_surface == 0) z.file.stop_surface = 1;  // Zemax's default for a new lens
   if (z.file.name.empty()) {

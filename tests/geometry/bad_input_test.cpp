@@ -36,7 +36,6 @@ enum class Reader {
   NeutralLens, // read_neutral_lens
   SnellLens,   // read_snell_lens_file
   Zmx,         // read_zmx_lens
-  Solids,      // the file's reader (by extension), then lens_solids: the message names the lens
 };
 
 struct Case {
@@ -189,7 +188,10 @@ std::vector<Case> catalogue() {
       {"ObjFaceOfTwoVertices", "two.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", Reader::Mesh,
        {"line 4: face 0 has 2 vertices; a face needs at least 3"}},
       // STL, ASCII
-      {"StlAsciiTruncatedInAFacet", "cut_ascii.stl", cut(kStlAscii, "  vertex 0 1 0"), Reader::Mesh, {"truncated"}},
+      {"StlAsciiTruncatedInAFacet", "cut_ascii.stl", cut(kStlAscii, "  vertex 0 1 0"), Reader::Mesh,
+       {"line 5: truncated: the file ends inside triangle 0, after 2 of its 3 corners"}},
+      {"StlAsciiTruncatedBetweenFacets", "cut_between.stl", cut(kStlAscii, "endsolid"), Reader::Mesh,
+       {"line 8: truncated: the file ends after 1 triangles without its 'endsolid' line"}},
       {"StlAsciiWordForANumber", "word_ascii.stl", replaced(kStlAscii, "vertex 1 0 0", "vertex 1 x 0"),
        Reader::Mesh, {"line 5", "'x'"}},
       {"StlAsciiNanCoordinate", "nan_ascii.stl", replaced(kStlAscii, "vertex 1 0 0", "vertex 1 nan 0"),
@@ -250,7 +252,8 @@ std::vector<Case> catalogue() {
        {"not valid JSON"}},
       {"LensJsonSurfacesCross", "crossing.json",
        replaced(replaced(replaced(kJsonLens, "102.4,", "20,"), "-102.4,", "-20,"), "\"thickness_mm\": 3.6", "\"thickness_mm\": 1"),
-       Reader::Solids, {"singlet: surface 1: surfaces 1 and 2 cross: the edge thickness at height 12.7 mm"}},
+       Reader::NeutralLens,
+       {"surfaces[0] (surface 1): surfaces 1 and 2 cross: the edge thickness at height 12.7 mm (the semi-diameter) is -"}},
       // snell's .lens
       {"SnellLensTruncatedInASurfaceLine", "cut.lens", cut(kSnellLens, "    3.6") + "\n", Reader::SnellLens,
        {":8: ", "surface 1: 1 column(s)"}},
@@ -262,10 +265,11 @@ std::vector<Case> catalogue() {
        Reader::SnellLens, {":3: ", "units: only 'units mm' is read"}},
       {"SnellLensSurfacesCross", "crossing.lens",
        replaced(replaced(replaced(kSnellLens, "102.4 ", "20    "), "-102.4", "-20   "), "3.6", "1  "),
-       Reader::Solids, {"singlet: surface 1: surfaces 1 and 2 cross: the edge thickness at height 12.7 mm"}},
+       Reader::SnellLens,
+       {":8: surface 1: surfaces 1 and 2 cross: the edge thickness at height 12.7 mm (the semi-diameter) is -"}},
       // Zemax .zmx
       {"ZmxTruncatedBeforeTheLastSurfaces", "cut.zmx", cut(zmx, "SURF 2"), Reader::Zmx,
-       {"needs SURF 0 (object), at least one lens surface and the image surface; found 2 SURF block(s)"}},
+       {":53: the file ends here: needs SURF 0 (object), at least one lens surface and the image surface; found 2 SURF block(s)"}},
       {"ZmxNegativeThickness", "negative.zmx", replaced(zmx, "DISZ 3.6", "DISZ -3.6"), Reader::Zmx,
        {":50: ", "DISZ -3.6 on SURF 1 inside glass 'N-BK7' is not positive"}},
       {"ZmxUnknownGlass", "glass.zmx", replaced(zmx, "GLAS N-BK7", "GLAS N-BK8"), Reader::Zmx,
@@ -274,7 +278,7 @@ std::vector<Case> catalogue() {
       {"ZmxNanCurvature", "nan.zmx", replaced(zmx, "CURV 9.765625E-3", "CURV nan"), Reader::Zmx, {"nan"}},
       {"ZmxSurfacesCross", "crossing.zmx",
        replaced(replaced(replaced(zmx, "CURV 9.765625E-3", "CURV 5E-2"), "CURV -9.765625E-3", "CURV -5E-2"), "DISZ 3.6", "DISZ 1"),
-       Reader::Solids, {"singlet_nbk7_f100: surface 1: surfaces 1 and 2 cross: the edge thickness at height 12.7 mm"}},
+       Reader::Zmx, {":50: SURF 1: surfaces 1 and 2 cross: the edge thickness at height 12.7 mm (the semi-diameter) is -"}},
   };
 }
 
@@ -296,14 +300,6 @@ void read_with(Reader reader, const std::string& path) {
     case Reader::NeutralLens: (void)snell::read_neutral_lens(path); return;
     case Reader::SnellLens: (void)snell::read_snell_lens_file(path); return;
     case Reader::Zmx: (void)snell::read_zmx_lens(path); return;
-    case Reader::Solids: {
-      const std::string ext = fs::path(path).extension().string();
-      const snell::LensFile f = ext == ".json"   ? snell::read_neutral_lens(path)
-                                : ext == ".lens" ? snell::read_snell_lens_file(path)
-                                                 : snell::read_zmx_lens(path);
-      (void)snell::lens_solids(f);
-      return;
-    }
   }
 }
 
@@ -323,9 +319,7 @@ TEST_P(BadInput, IsRefusedNamingTheFileTheElementAndTheFault) {
   // Refused fast: the absurd counts are compared with the file's size before anything is allocated.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
   RecordProperty("message", message);  // --gtest_output=json lists them (RELIABILITY.md's table)
-  if (c.reader != Reader::Solids) {
-    EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
-  }
+  EXPECT_EQ(message.rfind(path + ":", 0), 0u) << message;
   for (const std::string& part : c.parts) EXPECT_NE(message.find(part), std::string::npos) << message;
 }
 

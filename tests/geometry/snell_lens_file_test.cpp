@@ -226,6 +226,9 @@ TEST(SnellLensFile, GrammarByExample) {
 TEST(SnellLensFile, RadiusWithoutAnExactReciprocalIsWrittenAsCurvature) {
   snell::SnellLens z = snell::read_snell_lens(data("singlet_nbk7_f100.lens"));
   // Curvatures whose reciprocal's reciprocal may differ; whichever form is written, it is exact.
+  // Unlimited semi-diameters: the steeper of these would cross the back surface inside the glass
+  // at the file's 12.7 mm, which the reader refuses.
+  for (auto& s : z.file.lens.surfaces) s.semi_diameter = 0;
   for (double c : {0.1, 1.0 / 3, 0.0421709, 7.0e-4, -0.013, 1e-300}) {
     z.file.lens.surfaces[0].curvature = c;
     const snell::SnellLens back = round_trip(z, "curvature.lens");
