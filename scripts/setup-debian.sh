@@ -11,6 +11,7 @@ packages=(
   libvtk9-dev xvfb xauth                              # viz (VTK renders under xvfb-run)
   libembree-dev libbenchmark-dev libgtest-dev libgmock-dev   # baselines, benchmarks, tests
   nlohmann-json3-dev                                  # JSON lines and scene files
+  clang libclang-rt-14-dev                            # libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()
