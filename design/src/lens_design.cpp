@@ -5,6 +5,7 @@
 #include <snell/core/real_ray.hpp>
 #include <snell/design/lens_design.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
+#include <snell/design/wavefront_residual.hpp>
 
 #include <ceres/ceres.h>
 
@@ -80,6 +81,11 @@ bool same_variable(const LensVariable& a, const LensVariable& b) {
          (a.parameter != LensParameter::aspheric || a.order == b.order);
 }
 
+bool has_wavefront(const LensDesignProblem& problem) {
+  return std::any_of(problem.operands.begin(), problem.operands.end(),
+                     [](const LensOperand& o) { return o.quantity == LensQuantity::wavefront_rms; });
+}
+
 void validate(const LensDesignProblem& problem) {
   const auto bad = [](const std::string& what) { throw InvalidInput("optimize_lens: " + what); };
   const SequentialLens& lens = problem.lens;
@@ -125,7 +131,10 @@ void validate(const LensDesignProblem& problem) {
     if (!std::isfinite(o.target)) bad(name + ".target = " + number(o.target) + " is not finite");
     if (o.quantity == LensQuantity::efl && o.target == 0)
       bad(name + ": an EFL target of 0 (infinite power)");
-    const bool hinge = o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical;
+    const bool hinge = is_thickness_hinge(o.quantity);
+    if (o.quantity == LensQuantity::wavefront_rms && o.target != 0)
+      bad(name + ".target = " + number(o.target) + ": the wavefront operand's residuals are the "
+          "rays' OPDs, whose RMS it minimises; its target is 0");
     const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
                       o.quantity == LensQuantity::edge_thickness_max;
     if (hinge && (o.surface < 1 || o.surface >= surfaces))
@@ -171,9 +180,10 @@ void validate(const LensDesignProblem& problem) {
       bad(name + ".weight = " + number(w.weight) + " is not a finite number ≥ 0");
     wavelength_total += w.weight;
   }
-  if (m.weight > 0 && field_total == 0)
+  const bool rays = m.weight > 0 || has_wavefront(problem);
+  if (rays && field_total == 0)
     bad("no fields: every merit.fields[i].weight is 0 (merit.weight = 0 turns the rays off)");
-  if (m.weight > 0 && wavelength_total == 0)
+  if (rays && wavelength_total == 0)
     bad("no wavelengths: every merit.wavelengths[i].weight is 0 (merit.weight = 0 turns the rays "
         "off)");
 }
@@ -198,8 +208,10 @@ Start start_of(const LensDesignProblem& problem) {
 }
 
 // One field at one wavelength of the merit: its pupil rays (launched on the start lens), their
-// weights (quadrature × field × wavelength × merit.weight²), and the field's chief ray at the
-// primary wavelength, through `chief_surfaces` (empty: the same surfaces, the primary itself).
+// weights (quadrature × field × wavelength; the ray merit scales them by merit.weight², the
+// wavefront operand by its weight²), and the field's chief ray at the primary wavelength, through
+// `chief_surfaces` (empty: the same surfaces, the primary itself); for the wavefront, the paths of
+// the rays from the beam's reference wavefront and the beam's own chief ray (at its wavelength).
 struct BeamGroup {
   std::vector<ConicSurface<double>> surfaces;
   double n_object = 1;
@@ -208,6 +220,20 @@ struct BeamGroup {
   TransverseRayResidual::Ray chief;
   std::vector<TransverseRayResidual::Ray> rays;
   std::vector<double> weights;
+  std::vector<double> paths;
+  WavefrontResidual::Ray own_chief;
+
+  WavefrontResidual wavefront(const std::vector<LensVariableSlot>& slots, int stop_surface,
+                              double z_image, double scale) const {
+    std::vector<WavefrontResidual::Ray> launched;
+    std::vector<double> w;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      launched.push_back({rays[i].origin, rays[i].direction, paths[i]});
+      w.push_back(weights[i] * scale);
+    }
+    return WavefrontResidual(surfaces, n_object, slots, static_cast<std::size_t>(stop_surface - 1),
+                             own_chief, std::move(launched), std::move(w), z_image);
+  }
 };
 
 // The merit's beams on the start lens (see merit_ray_residuals); false when ray aiming cannot
@@ -223,8 +249,7 @@ bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<
   for (const MeritField& f : fields)
     for (const MeritWavelength& w : wavelengths) total += f.weight * w.weight;
   if (total_weight) *total_weight = total;
-  if (m.weight == 0) return true;
-  const double ray_weight = m.weight * m.weight;  // the residuals take √ of their weights
+  if (m.weight == 0 && !has_wavefront(problem)) return true;
   const std::vector<PupilPoint> pupil = gaussian_quadrature(m.rings, m.arms);
   const BeamOptions beam_options{.stop_surface = m.stop_surface, .aim = m.aim};
   const std::vector<ConicSurface<double>> primary = conic_surfaces(st.lens, m.wavelength_um);
@@ -244,7 +269,10 @@ bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<
       const double weight = fields[i].weight * w.weight;
       if (weight == 0) continue;
       const Beam b = beam(w.wavelength_um);
+      const std::optional<LaunchedRay> own_chief = b.ray(0, 0);
+      if (!own_chief) return false;
       BeamGroup& g = out.emplace_back();
+      g.own_chief = {own_chief->origin, own_chief->direction, own_chief->path};
       const bool is_primary = w.wavelength_um == m.wavelength_um;
       g.surfaces = is_primary ? primary : conic_surfaces(st.lens, w.wavelength_um);
       g.n_object = st.lens.object_medium.index(w.wavelength_um);
@@ -254,7 +282,8 @@ bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<
         const std::optional<LaunchedRay> r = b.ray(pp.x, pp.y);
         if (!r) return false;
         g.rays.push_back({r->origin, r->direction});
-        g.weights.push_back(pp.weight * ray_weight * weight);
+        g.weights.push_back(pp.weight * weight);
+        g.paths.push_back(r->path);
       }
     }
   }
@@ -267,9 +296,9 @@ bool merit_beams(const LensDesignProblem& problem, const Start& st, std::vector<
 // another order than over per-ray blocks, so a run's path can differ at the rounding level.
 class BeamResidual {
  public:
-  BeamResidual(BeamGroup group, std::vector<LensVariableSlot> slots, double z_image)
+  BeamResidual(BeamGroup group, std::vector<LensVariableSlot> slots, double z_image, double scale)
       : g_(std::move(group)), slots_(std::move(slots)), z_image_(z_image) {
-    for (const double w : g_.weights) sqrt_weights_.push_back(std::sqrt(w));
+    for (const double w : g_.weights) sqrt_weights_.push_back(std::sqrt(w * scale));
   }
   int num_residuals() const { return 2 * static_cast<int>(g_.rays.size()); }
 
@@ -390,16 +419,30 @@ std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& 
   const Start st = start_of(problem);
   std::vector<BeamGroup> beams;
   std::vector<TransverseRayResidual> out;
-  if (!merit_beams(problem, st, beams, nullptr)) return out;
+  if (problem.merit.weight == 0 || !merit_beams(problem, st, beams, nullptr)) return out;
+  const double ray_weight = problem.merit.weight * problem.merit.weight;
   for (const BeamGroup& g : beams)
     for (std::size_t i = 0; i < g.rays.size(); ++i) {
       if (g.chief_surfaces.empty())
         out.emplace_back(g.surfaces, g.n_object, st.slots, g.rays[i], g.chief,
-                         problem.merit.z_image, g.weights[i]);
+                         problem.merit.z_image, g.weights[i] * ray_weight);
       else
         out.emplace_back(g.surfaces, g.n_object, g.chief_surfaces, g.n_chief, st.slots, g.rays[i],
-                         g.chief, problem.merit.z_image, g.weights[i]);
+                         g.chief, problem.merit.z_image, g.weights[i] * ray_weight);
     }
+  return out;
+}
+
+std::vector<WavefrontResidual> merit_wavefront_residuals(const LensDesignProblem& problem) {
+  validate(problem);
+  LensDesignProblem with = problem;
+  if (!has_wavefront(with)) with.operands.push_back({LensQuantity::wavefront_rms, 0, 1});
+  const Start st = start_of(with);
+  std::vector<BeamGroup> beams;
+  std::vector<WavefrontResidual> out;
+  if (!merit_beams(with, st, beams, nullptr)) return out;
+  for (const BeamGroup& g : beams)
+    out.push_back(g.wavefront(st.slots, problem.merit.stop_surface, problem.merit.z_image, 1));
   return out;
 }
 
@@ -421,6 +464,8 @@ std::ostream& operator<<(std::ostream& os, LensQuantity q) {
     case LensQuantity::centre_thickness_max: return os << "centre_thickness_max";
     case LensQuantity::edge_thickness_min: return os << "edge_thickness_min";
     case LensQuantity::edge_thickness_max: return os << "edge_thickness_max";
+    case LensQuantity::bfl: return os << "bfl";
+    case LensQuantity::wavefront_rms: return os << "wavefront_rms";
   }
   return os << "LensQuantity(" << static_cast<int>(q) << ')';
 }
@@ -506,7 +551,7 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
     if (m.weight > 0)
       for (const BeamGroup& g : merit_rays) {
         using Cost = ceres::DynamicAutoDiffCostFunction<BeamResidual, kJetStride>;
-        auto* residual = new BeamResidual(g, slots, m.z_image);
+        auto* residual = new BeamResidual(g, slots, m.z_image, m.weight * m.weight);
         const int n = residual->num_residuals();
         auto* cost = new Cost(residual);
         cost->AddParameterBlock(static_cast<int>(nv));
@@ -515,7 +560,20 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
       }
     if (!rays_only)
       for (const LensOperand& o : problem.operands) {
-        if (o.quantity != LensQuantity::efl && o.quantity != LensQuantity::seidel_spherical) {
+        if (o.quantity == LensQuantity::wavefront_rms) {
+          using Cost = ceres::DynamicAutoDiffCostFunction<WavefrontResidual, kJetStride>;
+          for (const BeamGroup& g : merit_rays) {
+            auto* residual = new WavefrontResidual(
+                g.wavefront(slots, m.stop_surface, m.z_image, o.weight * o.weight));
+            const int n = residual->num_residuals();
+            auto* cost = new Cost(residual);
+            cost->AddParameterBlock(static_cast<int>(nv));
+            cost->SetNumResiduals(n);
+            target.AddResidualBlock(cost, nullptr, x.data());
+          }
+          continue;
+        }
+        if (is_thickness_hinge(o.quantity)) {
           const bool edge = o.quantity == LensQuantity::edge_thickness_min ||
                             o.quantity == LensQuantity::edge_thickness_max;
           const bool minimum = o.quantity == LensQuantity::centre_thickness_min ||
@@ -557,7 +615,8 @@ LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptio
   design.lens = problem.lens;
   LensDesignSummary& s = design.summary;
   s.rays = 0;
-  for (const BeamGroup& g : merit_rays) s.rays += static_cast<int>(g.rays.size());
+  if (m.weight > 0)
+    for (const BeamGroup& g : merit_rays) s.rays += static_cast<int>(g.rays.size());
   if (!launched) {
     s.termination = LensDesignTermination::failure;
     s.message = "at the start ray aiming cannot find a pupil ray through the stop";

@@ -702,6 +702,23 @@ TEST(ParaxialOperands, SeidelSphericalVanishesForTheCartesianConicsAndEflIsParax
   }
 }
 
+// The BFL is paraxial()'s: the same y–nu operations on the ray (1, 0), so equal to the last bits
+// (1e-15 relative leaves room for contraction), on oracle (b)'s lens and on a thick meniscus pair.
+TEST(ParaxialOperands, BflIsParaxials) {
+  SequentialLens b;
+  b.surfaces = {surface(0, 0, 5, Medium::constant(1.5)), surface(-1 / 50.0, -2.25, 100, Medium())};
+  SequentialLens pair;
+  pair.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)), surface(-1 / 120.0, 0, 3, Medium()),
+                   surface(-1 / 60.0, 0, 2, Medium::constant(1.7)), surface(1 / 200.0, 0, 50, Medium())};
+  for (const SequentialLens* lens : {&b, &pair}) {
+    const double bfl = snell::paraxial_bfl<double>(snell::conic_surfaces(*lens, 0.5875618), 1.0);
+    const double want = snell::paraxial(*lens, 0.5875618).bfl;
+    std::cout << "BFL " << bfl << " mm, paraxial() " << want << " mm\n";
+    EXPECT_LE(relative(bfl, want), 1e-15);
+  }
+  EXPECT_NEAR(snell::paraxial_bfl<double>(snell::conic_surfaces(b, 0.5875618), 1.0), 100, 1e-12);
+}
+
 TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
   SequentialLens lens;
   lens.surfaces = {surface(1 / 45.0, -0.5, 6, Medium::constant(1.6)),
@@ -714,7 +731,8 @@ TEST(ParaxialOperands, GradientCheckerAgreesWithJets) {
                                                       {0, LensParameter::thickness},
                                                       {1, LensParameter::aspheric, 0}};
   using PCost = ceres::DynamicAutoDiffCostFunction<snell::ParaxialOperandResidual, 4>;
-  for (const auto quantity : {snell::LensQuantity::efl, snell::LensQuantity::seidel_spherical}) {
+  for (const auto quantity : {snell::LensQuantity::efl, snell::LensQuantity::seidel_spherical,
+                              snell::LensQuantity::bfl}) {
     auto* inner = new PCost(new snell::ParaxialOperandResidual(surfaces, 1.0, slots, quantity, 80, 1, 10));
     inner->AddParameterBlock(static_cast<int>(slots.size()));
     inner->SetNumResiduals(1);
@@ -850,6 +868,32 @@ TEST(OptimizeLens, OracleBestFormSingletFromRandomStarts) {
 // iterate crawls down onto the limit from above, ending near it without converging (measured:
 // NO_CONVERGENCE after 50 iterations, 1.4e-7 mm above; checked: within [−1e-8, 1e-6] mm of the
 // limit, feasible). A limitation of one-sided hinges under Levenberg–Marquardt (docs/DESIGN.md).
+// A BFL target with an EFL target: a thick singlet (n = 1.5, t = 8) whose two curvatures are the
+// variables, merit.weight = 0 (paraxial only). EFL = 100 and BFL = 94 fix both powers: for a
+// thick lens in air BFL = f (1 − t φ1 / n), so φ1 = (1 − BFL/f) n / t = 1/88.9, and φ2 follows
+// from φ = φ1 + φ2 − t φ1 φ2 / n. Two equations, two unknowns: a zero-residual problem, so both
+// targets are met to the rounding floor (~u·f); the test bounds them at 1e-9 mm, and checks the
+// closed-form c1.
+TEST(OptimizeLens, BflTargetIsReached) {
+  const double n = 1.5, t = 8, f = 100, bfl = 94;
+  snell::LensDesignProblem p;
+  p.lens.surfaces = {surface(1 / 150.0, 0, t, Medium::constant(n)), surface(-1 / 150.0, 0, 90, Medium())};
+  p.variables = {{1, LensParameter::curvature}, {2, LensParameter::curvature}};
+  p.merit.epd = 20, p.merit.z_image = t + 90, p.merit.weight = 0;
+  p.operands = {{snell::LensQuantity::efl, f, 1}, {snell::LensQuantity::bfl, bfl, 1}};
+  const snell::LensDesign d = snell::optimize_lens(p);
+  const snell::ParaxialFigures fig = snell::paraxial(d.lens, p.merit.wavelength_um);
+  const double want_c1 = (1 - bfl / f) * n / t / (n - 1);
+  std::cout << "BFL target: EFL " << fig.efl << " BFL " << fig.bfl << " c1 " << d.lens.surfaces[0].curvature
+            << " (want " << want_c1 << ")\n  " << d.summary << '\n';
+  EXPECT_EQ(d.summary.termination, snell::LensDesignTermination::convergence) << d.summary;
+  EXPECT_NEAR(fig.bfl, bfl, 1e-9);
+  EXPECT_NEAR(fig.efl, f, 1e-9);
+  EXPECT_LE(relative(d.lens.surfaces[0].curvature, want_c1), 1e-10);
+  // The start is far from it: BFL 150-ish, so the target moved it.
+  EXPECT_GT(std::fabs(snell::paraxial(p.lens, p.merit.wavelength_um).bfl - bfl), 10);
+}
+
 TEST(OptimizeLens, ThicknessHingesHoldTheirLimits) {
   const double n = 1.5, fb = 100;
   const auto run = [&](double start, std::vector<snell::LensOperand> hinges) {
@@ -1031,6 +1075,8 @@ TEST(OptimizeLens, BadOperandsThrowNamingThem) {
   EXPECT_NE(message().find("operands[0].surface = 2 has no gap"), std::string::npos) << message();
   p.operands = {{snell::LensQuantity::edge_thickness_min, 1, 1, 1, 0}};
   EXPECT_NE(message().find("operands[0].height = 0 on surface 1"), std::string::npos) << message();
+  p.operands = {{snell::LensQuantity::wavefront_rms, 0.01}};
+  EXPECT_NE(message().find("operands[0].target = 0.01: the wavefront operand"), std::string::npos) << message();
   p.operands.clear();
   p.merit.weight = 0;
   EXPECT_NE(message().find("nothing to minimise"), std::string::npos) << message();

@@ -5,3 +5,4 @@
 #include <snell/design/lens_design.hpp>
 #include <snell/design/refraction_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
+#include <snell/design/wavefront_residual.hpp>

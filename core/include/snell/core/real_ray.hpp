@@ -59,6 +59,9 @@ struct ConicRay {
   int surface = 0;     ///< 1-based surface where it stopped (fate != arrived)
   Vec3<S> point{};     ///< on the plane z = z_plane when arrived
   Vec3<S> direction{}; ///< unit, after the last surface
+  /// Σ n·t from the origin to the last surface (t signed), as RealRay::optical_path, when arrived
+  S optical_path{};
+  Vec3<S> last_surface_point{};  ///< on the last surface (absolute z), when arrived
 };
 
 /// Where a line meets a conic through the origin (its vertex), F(p) = c (x² + y² + (1 + k) z²)
@@ -236,6 +239,7 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
       r.fate = RayFate::total_internal_reflection, r.surface = number;
       return r;
     }
+    r.optical_path += S(n) * hit->t;  // |d| = 1, so t is the signed length
     d = out.direction;
     o = Vec3<S>(q.x, q.y, q.z + z_vertex);
     n = s.index_after;
@@ -244,6 +248,7 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
   const S t = (S(z_plane) - o.z) / d.z;
   r.point = o + t * d;
   r.direction = d;
+  r.last_surface_point = o;
   return r;
 }
 

@@ -7,8 +7,9 @@
 // pair per ray of a Gaussian-quadrature pupil (Forbes 1988, gaussian_quadrature() in
 // sequential.hpp) per field per wavelength, each ray's error from its field's chief ray at the
 // primary wavelength scaled by √(quadrature weight × field weight × wavelength weight), so that
-// ½|r|² is half the weighted mean square (polychromatic) spot radius — plus any operands (LensOperand: EFL and
-// Seidel S_I targets, centre and edge thickness hinges; paraxial_residual.hpp). Ceres'
+// ½|r|² is half the weighted mean square (polychromatic) spot radius — plus any operands (LensOperand: EFL,
+// BFL and Seidel S_I targets, centre and edge thickness hinges, paraxial_residual.hpp; the RMS
+// wavefront error, wavefront_residual.hpp). Ceres'
 // Levenberg–Marquardt solves it, with the Jacobian by automatic differentiation through the
 // real-ray trace (TransverseRayResidual, core/real_ray.hpp) and the paraxial trace: exact
 // derivatives, no finite differences.
@@ -34,7 +35,7 @@
 // exist, an aspheric order that is not 4, 6, …, 16, the thickness of the last surface, twice the
 // same variable, bounds that are NaN or not an interval (lower ≥ upper), a start outside its
 // bounds, a surface with more than 7 aspheric coefficients, an operand with a non-finite target or
-// a non-positive weight, an EFL target of 0, a hinge on a surface with no gap after it or an edge
+// a non-positive weight, an EFL target of 0, a wavefront target that is not 0, a hinge on a surface with no gap after it or an edge
 // hinge without a positive height, merit.weight = 0 with no operands, a merit field or wavelength
 // weight that is negative or not finite (merit.fields[i].weight, merit.wavelengths[i].weight), a
 // wavelength that is not positive and finite, a field Beam cannot launch (merit.fields[i]: an
@@ -45,6 +46,7 @@
 #include <snell/core/sequential.hpp>
 #include <snell/design/paraxial_residual.hpp>
 #include <snell/design/transverse_ray_residual.hpp>
+#include <snell/design/wavefront_residual.hpp>
 
 #include <functional>
 #include <iosfwd>
@@ -118,15 +120,23 @@ struct TransverseMerit {
 
 /// A paraxial operand (paraxial_residual.hpp), from the y–nu trace at merit.wavelength_um: the EFL
 /// (mm), residual weight · target · (1 − target/EFL) ≈ weight · (EFL − target), smooth through
-/// the afocal; or Seidel's S_I (mm) for the marginal ray of height merit.epd / 2 from an object at
+/// the afocal; the BFL (mm, last vertex to the paraxial focus), residual weight · (BFL − target);
+/// or Seidel's S_I (mm) for the marginal ray of height merit.epd / 2 from an object at
 /// infinity (stop at surface 1), residual weight · (S_I − target).
 ///   {LensQuantity::efl, 100, 1e3}   // EFL = 100 mm, as a stiff target
+///   {LensQuantity::bfl, 95, 1e3}    // BFL = 95 mm
 ///   {LensQuantity::seidel_spherical}  // minimise S_I² (target 0)
 /// Or a thickness hinge on the gap after `surface` (1-based, not the last): its centre thickness,
 /// or its edge thickness t + sag_next(height) − sag(height) at `height` (mm, > 0), kept at least
 /// (…_min) or at most (…_max) `target` mm: residual weight · max(0, violation), zero while the
 /// limit holds, so a stiff weight makes it a soft constraint that costs nothing when inactive.
 ///   {LensQuantity::edge_thickness_min, 2, 1e3, 1, 12.5}  // ≥ 2 mm at h = 12.5 after surface 1
+/// Or the RMS wavefront error (target 0): one WavefrontResidual per field × wavelength of the
+/// merit (the merit's pupil rays, launched once on the start lens as the ray merit's; the image
+/// plane merit.z_image; the stop merit.stop_surface), residual weight · √(quadrature weight ×
+/// field weight × wavelength weight) · (OPD − piston) in mm, so its cost is weight² × ½ Σ w_f w_λ
+/// RMS²_wavefront (mm²). With merit.weight = 0 it is a pure wavefront merit.
+///   {LensQuantity::wavefront_rms, 0, 1}
 struct LensOperand {
   LensQuantity quantity = LensQuantity::efl;
   double target = 0;
@@ -227,6 +237,12 @@ struct LensDesign {
 /// order. For checks and for a Ceres problem of one's own. Throws as optimize_lens for bad input;
 /// empty when merit.weight = 0, or when ray aiming cannot find a pupil ray on the start lens.
 std::vector<TransverseRayResidual> merit_ray_residuals(const LensDesignProblem& problem);
+
+/// The wavefront residuals an operand {LensQuantity::wavefront_rms, 0, 1} adds to problem's merit,
+/// one WavefrontResidual per field × wavelength of non-zero weight (field by field, wavelength by
+/// wavelength, as merit_ray_residuals), whatever problem.operands and merit.weight hold. Throws as
+/// optimize_lens for bad input; empty when ray aiming cannot find a pupil ray on the start lens.
+std::vector<WavefrontResidual> merit_wavefront_residuals(const LensDesignProblem& problem);
 
 /// See the header comment.
 LensDesign optimize_lens(const LensDesignProblem& problem, const LensDesignOptions& options = {});

@@ -9,7 +9,8 @@
 //
 // Both come from the y–nu trace of sequential.cpp's paraxial(), in S: at each surface
 // n′u′ = n u − y c (n′ − n), then y += t u′ to the next vertex.
-//   φ = −n′u′ for the ray y = 1, u = 0, EFL = 1/φ (as ParaxialFigures::efl).
+//   φ = −n′u′ for the ray y = 1, u = 0, EFL = 1/φ (as ParaxialFigures::efl); BFL = −y′/u′ of the
+//   same ray at the last surface, the last vertex to the paraxial focus (as ParaxialFigures::bfl).
 //   S_I = Σ_surfaces [ −A² y Δ(u/n) + 8 a (n′ − n) y⁴ ]   (Welford, Aberrations of Optical Systems,
 //   §7.3 and §8.4) for the marginal ray y = h (the entrance pupil's semi-diameter; stop at surface
 //   1, object at infinity, u = 0), A = n (y c + u) = n′ (y c + u′) the refraction invariant,
@@ -43,6 +44,22 @@ S paraxial_power(const std::vector<ConicSurface<S>>& surfaces, double n_object) 
   return -(S(n) * u);
 }
 
+/// The back focal length −y′/u′ (mm): the last vertex to the paraxial focus, for the ray y = 1,
+/// u = 0 (ParaxialFigures::bfl, the same operations); infinite (±inf or NaN) when afocal, u′ = 0.
+template <class S>
+S paraxial_bfl(const std::vector<ConicSurface<S>>& surfaces, double n_object) {
+  S y(1), u(0);
+  double n = n_object;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ConicSurface<S>& s = surfaces[i];
+    const S nu = S(n) * u - y * s.curvature * S(s.index_after - n);
+    u = nu / S(s.index_after);
+    n = s.index_after;
+    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
+  }
+  return -y / u;
+}
+
 /// Seidel's S_I (mm) for the marginal ray of height h at surface 1 from an object at infinity.
 template <class S>
 S seidel_spherical(const std::vector<ConicSurface<S>>& surfaces, double n_object, double h) {
@@ -66,8 +83,9 @@ S seidel_spherical(const std::vector<ConicSurface<S>>& surfaces, double n_object
   return sum;
 }
 
-/// What an operand of the lens-design merit measures: the paraxial EFL or S_I
-/// (ParaxialOperandResidual), or a thickness hinge (ThicknessHingeResidual).
+/// What an operand of the lens-design merit measures: the paraxial EFL, BFL or S_I
+/// (ParaxialOperandResidual), a thickness hinge (ThicknessHingeResidual), or the RMS wavefront
+/// error over the merit's fields and wavelengths (WavefrontResidual, wavefront_residual.hpp).
 enum class LensQuantity {
   efl,
   seidel_spherical,
@@ -75,7 +93,15 @@ enum class LensQuantity {
   centre_thickness_max,  ///< at most target
   edge_thickness_min,    ///< hinge: the gap at height h, t + sag_next(h) − sag(h), at least target
   edge_thickness_max,    ///< at most target
+  bfl,                   ///< the back focal length (paraxial_bfl), target in mm
+  wavefront_rms,         ///< per-ray OPD residuals (piston removed) of every merit beam; target 0
 };
+
+/// True for the four thickness hinges (ThicknessHingeResidual).
+inline bool is_thickness_hinge(LensQuantity q) {
+  return q == LensQuantity::centre_thickness_min || q == LensQuantity::centre_thickness_max ||
+         q == LensQuantity::edge_thickness_min || q == LensQuantity::edge_thickness_max;
+}
 
 /// The gap after surface i (0-based, i + 1 must exist) at height h: t_i + sag_{i+1}(h) − sag_i(h)
 /// (h = 0: the centre thickness). false where a sag is undefined at h.
@@ -133,7 +159,8 @@ class ThicknessHingeResidual {
 };
 
 /// One residual over the variables' parameter block: weight · (S_I − target) for
-/// seidel_spherical; for efl weight · target · (1 − target · φ), which is weight · (EFL − target)
+/// seidel_spherical; weight · (BFL − target) for bfl (undefined, false, when afocal: the BFL is
+/// then infinite, so unlike the EFL's a start of the wrong sign cannot pass through it); for efl weight · target · (1 − target · φ), which is weight · (EFL − target)
 /// · target/EFL, i.e. weight · (EFL − target) to first order at the target, and smooth through
 /// φ = 0 (afocal), where EFL itself is infinite — so a start of the wrong sign of power can reach
 /// the target.
@@ -159,6 +186,8 @@ class ParaxialOperandResidual {
     if (quantity_ == LensQuantity::efl) {
       const S phi = paraxial_power<S>(s, index_before_);
       residual[0] = S(weight_ * target_) * (S(1) - S(target_) * phi);
+    } else if (quantity_ == LensQuantity::bfl) {
+      residual[0] = S(weight_) * (paraxial_bfl<S>(s, index_before_) - S(target_));
     } else {
       residual[0] = S(weight_) * (seidel_spherical<S>(s, index_before_, h_) - S(target_));
     }
