@@ -109,6 +109,19 @@ LensFile read_neutral_lens(const std::string& path) {
   for (double v : numbers(fields, heights ? "y_mm" : "y_deg", path, "fields"))
     file.fields.push_back(heights ? Field::object_height(v) : Field::angle(v));
   if (file.fields.empty()) fail(path, "fields: no field");
+  // Field weights (snell's extension): "weights": [w1, …], one per field, each finite and ≥ 0.
+  file.field_weights.assign(file.fields.size(), 1.0);
+  if (fields.contains("weights")) {
+    const std::vector<double> w = numbers(fields, "weights", path, "fields");
+    if (w.size() != file.fields.size())
+      fail(path, "fields.weights: " + std::to_string(w.size()) + " weights for " +
+                     std::to_string(file.fields.size()) + " fields");
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if (!(w[i] >= 0) || !std::isfinite(w[i]))
+        fail(path, "fields.weights[" + std::to_string(i) + "] = " + fields.at("weights").at(i).dump() +
+                       " is not a finite number >= 0");
+    file.field_weights = w;
+  }
   file.stop_surface = static_cast<int>(number(j, "stop_surface", path, "lens"));
 
   std::map<std::string, Medium> media{{"AIR", Medium::constant(1.0, "AIR")}};

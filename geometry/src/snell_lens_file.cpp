@@ -335,15 +335,26 @@ SnellLens read(const std::string& path) {
       (lower(l.tokens[1]) == "epd" ? epd : fnum) = v;
       aperture_line = l.number;
     } else if (key == "fields") {
-      // fields A1 A2 …  (angles, degrees)   or   fields height H1 H2 …  (object heights, mm)
+      // fields A1 A2 …  (angles, degrees)   or   fields height H1 H2 …  (object heights, mm);
+      // each VALUE[:WEIGHT], the field's weight (≥ 0, default 1), as on the wavelengths line.
       const bool heights = l.tokens.size() > 1 && lower(l.tokens[1]) == "height";
       const std::size_t first = heights ? 2 : 1;
       if (l.tokens.size() <= first)
         r.fail(l, heights ? "fields height: needs at least one object height (mm)"
                           : "fields: needs at least one field angle (degrees), or 'fields height H …' (mm)");
       for (std::size_t i = first; i < l.tokens.size(); ++i) {
-        const double v = r.number(l, l.tokens[i], heights ? "fields height" : "fields");
+        const std::string& t = l.tokens[i];
+        const auto colon = t.find(':');
+        const double v = r.number(l, t.substr(0, colon), heights ? "fields height" : "fields");
+        double weight = 1;
+        if (colon != std::string::npos) {
+          const auto x = parse_number(t.substr(colon + 1));
+          if (!x || *x < 0)
+            r.fail(l, "fields: weight '" + t.substr(colon + 1) + "' of '" + t + "' is not a finite number >= 0");
+          weight = *x;
+        }
         z.file.fields.push_back(heights ? Field::object_height(v) : Field::angle(v));
+        z.file.field_weights.push_back(weight);
       }
       fields_line = l.number;
     } else if (key == "glass") {
@@ -568,7 +579,10 @@ std::string format_snell_lens(const SnellLens& z) {
   else out += "aperture    epd " + finite(f.entrance_pupil_diameter, "entrance-pupil diameter") + "\n";
   const bool heights = f.fields.front().kind == Field::Kind::object_height;
   out += heights ? "fields      height" : "fields     ";
-  for (const Field& field : f.fields) (out += ' ') += finite(field.value, heights ? "object height" : "field angle");
+  for (std::size_t i = 0; i < f.fields.size(); ++i) {
+    (out += ' ') += finite(f.fields[i].value, heights ? "object height" : "field angle");
+    if (!f.field_weights.empty() && f.field_weights[i] != 1) out += ":" + finite(f.field_weights[i], "field weight");
+  }
   out += "\n" + w.glass_lines();
   out += "object      " + (std::isinf(f.lens.object_distance) ? std::string("infinity")
                                                               : finite(f.lens.object_distance, "object distance")) +

@@ -174,7 +174,7 @@ std::vector<Line> split_lines(const std::string& text) {
 const std::set<std::string, std::less<>> kSkipped = {
     // file level
     "VERS", "NOTE", "PFIL", "EFFL", "COFN", "GCAT", "GFAC", "PICB", "ROPD", "RAIM", "PUSH", "SDMA",
-    "POLS", "GLRS", "GSTD", "NSCD", "FWGT", "FWGN", "BLNK", "TOL", "TOLE", "MOFF",
+    "POLS", "GLRS", "GSTD", "NSCD", "BLNK", "TOL", "TOLE", "MOFF",
     "LANG",
     // surface level
     "COMM", "HIDE", "MIRR", "SLAB", "POPS", "COAT", "MEMA", "TCE"};
@@ -243,7 +243,9 @@ ZmxLens read(const std::string& path) {
   std::vector<std::pair<int, WeightedWavelength>> wavm;  // (n, wavelength)
   std::vector<double> wavl, wwgt;
   int pwav = 1, pwav_line = 0;
-  std::vector<double> yfln, xfln;
+  std::vector<double> yfln, xfln, fwgt;
+  int fwgt_line = 0;
+  std::string fwgt_key;
   int xfln_line = 0;
   std::optional<int> n_fields, n_waves;
   int field_type = 0, field_type_line = 0;  // FTYP: 0 angles, 1 object heights
@@ -356,6 +358,12 @@ ZmxLens read(const std::string& path) {
       v.clear();
       for (std::size_t i = 1; i < l.tokens.size(); ++i) v.push_back(r.number(l, i));
       if (key == "XFLN") xfln_line = l.number;
+    } else if (key == "FWGT" || key == "FWGN") {
+      // FWGN (OpticStudio) or FWGT (older Zemax) w1 w2 …: the field weights, one per field slot
+      // (12 written whatever is in use); the last such line holds.
+      fwgt.clear();
+      for (std::size_t i = 1; i < l.tokens.size(); ++i) fwgt.push_back(r.number(l, i));
+      fwgt_line = l.number, fwgt_key = key;
     } else if (key == "MNUM") {
       if (r.integer(l, 1) > 1) r.fail(l, "MNUM " + l.tokens[1] + ": multiple configurations are not read");
     } else if (key == "VDXN" || key == "VDYN" || key == "VCXN" || key == "VCYN" || key == "VANN" ||
@@ -465,6 +473,16 @@ ZmxLens read(const std::string& path) {
     r.fail_at(field_type_line, "FTYP 1 (object heights) with the object at infinity (DISZ INFINITY on SURF 0)");
   for (std::size_t i = 0; i < fields; ++i)
     z.file.fields.push_back(field_type == 1 ? Field::object_height(yfln[i]) : Field::angle(yfln[i]));
+  z.file.field_weights.assign(fields, 1.0);
+  if (fwgt_line != 0) {
+    if (fwgt.size() < fields)
+      r.fail_at(fwgt_line, fwgt_key + " gives " + std::to_string(fwgt.size()) + " weights for " + std::to_string(fields) + " fields");
+    for (std::size_t i = 0; i < fields; ++i)
+      if (fwgt[i] < 0)
+        r.fail_at(fwgt_line, fwgt_key + ": field " + std::to_string(i + 1) + " has weight " + format_number(fwgt[i]) +
+                                 ": a weight is a finite number >= 0");
+    z.file.field_weights.assign(fwgt.begin(), fwgt.begin() + static_cast<std::ptrdiff_t>(fields));
+  }
 
   // ---- aperture -------------------------------------------------------------------------------------
   if (enpd && fnum)
@@ -583,6 +601,11 @@ std::string format_zmx(const ZmxLens& z) {
     yfln += " " + finite(field.value, heights ? "object height" : "field angle");
   }
   out += xfln + "\n" + yfln + "\n";
+  if (std::any_of(f.field_weights.begin(), f.field_weights.end(), [](double w) { return w != 1; })) {
+    std::string fwgt = "FWGN";  // OpticStudio's spelling, as the VERS above
+    for (const double w : f.field_weights) fwgt += " " + finite(w, "field weight");
+    out += fwgt + "\n";
+  }
   for (std::size_t i = 0; i < wavelengths.size(); ++i)
     out += "WAVM " + std::to_string(i + 1) + " " + finite(wavelengths[i].um, "wavelength") + " " +
            finite(wavelengths[i].weight, "wavelength weight") + "\n";

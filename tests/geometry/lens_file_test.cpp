@@ -105,6 +105,31 @@ TEST(NeutralLens, AFiniteObjectAndObjectHeightsAreRead) {
   EXPECT_NE(message(R"({"distance_mm": 4})", R"({"type": "angle_deg", "y_mm": [1]})").find(path + ": fields.type \"angle_deg\" does not match"), std::string::npos);
 }
 
+// Field weights (snell's extension): "fields": {…, "weights": [w1, …]}, one per field, each ≥ 0;
+// without it every field weighs 1. Bad weights name the file and the field.
+TEST(NeutralLens, FieldWeightsAreRead) {
+  const auto text = [](const std::string& fields) {
+    return R"({"units": "mm", "object": {"at_infinity": true}, "wavelength_nm": 587.5618,
+      "aperture": {"type": "entrance_pupil_diameter", "value_mm": 10}, "fields": )" + fields + R"(,
+      "stop_surface": 1, "surfaces": [{"radius_mm": 50, "thickness_mm": 5, "medium_after": "AIR"},
+      {"radius_mm": null, "thickness_mm": 90, "medium_after": "AIR"}]})";
+  };
+  const std::string path = ::testing::TempDir() + "weights_lens.json";
+  std::ofstream(path) << text(R"({"y_deg": [0, 3, 5]})");
+  EXPECT_EQ(snell::read_neutral_lens(path).field_weights, (std::vector<double>{1, 1, 1}));
+  std::ofstream(path) << text(R"({"y_deg": [0, 3, 5], "weights": [1, 0.5, 0.25]})");
+  EXPECT_EQ(snell::read_neutral_lens(path).field_weights, (std::vector<double>{1, 0.5, 0.25}));
+  const auto message = [&](const std::string& fields) -> std::string {
+    std::ofstream(path) << text(fields);
+    try { snell::read_neutral_lens(path); } catch (const snell::InvalidInput& e) { return e.what(); }
+    return "no exception";
+  };
+  EXPECT_NE(message(R"({"y_deg": [0, 3], "weights": [1, -0.5]})").find(path + ": fields.weights[1] = -0.5 is not a finite number >= 0"), std::string::npos)
+      << message(R"({"y_deg": [0, 3], "weights": [1, -0.5]})");
+  EXPECT_NE(message(R"({"y_deg": [0, 3], "weights": [1]})").find(path + ": fields.weights: 1 weights for 2 fields"), std::string::npos);
+  EXPECT_NE(message(R"({"y_deg": [0, 3], "weights": [1, "a"]})").find(path + ": fields.weights holds a non-number"), std::string::npos);
+}
+
 }  // namespace
 
 namespace {

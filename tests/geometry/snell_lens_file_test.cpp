@@ -386,3 +386,30 @@ TEST(SnellLensFile, AFiniteObjectWithHeightsReadsAndWritesBack) {
 }
 
 }  // namespace
+
+namespace {
+
+// Field weights as the wavelengths' are written: VALUE:WEIGHT (default 1), read into
+// LensFile::field_weights and written back (only when not 1), bit for bit.
+TEST(SnellLensFile, FieldWeightsAreReadAndWrittenBack) {
+  EXPECT_EQ(snell::read_snell_lens(variant("w1.lens", "fields", "fields 0 5")).file.field_weights,
+            (std::vector<double>{1, 1}));
+  const snell::SnellLens a = snell::read_snell_lens(variant("w.lens", "fields", "fields 0:0.3 5:2.5"));
+  EXPECT_EQ(a.file.fields, (std::vector<snell::Field>{snell::Field::angle(0), snell::Field::angle(5)}));
+  EXPECT_EQ(a.file.field_weights, (std::vector<double>{0.3, 2.5}));
+  EXPECT_CONTAINS(snell::format_snell_lens(a), "fields      0:0.3 5:2.5\n");
+  EXPECT_EQ(round_trip(a, "w_again.lens").file.field_weights, a.file.field_weights);
+}
+
+TEST(SnellLensFile, BadFieldWeightsNameTheFileAndLine) {
+  int line = 0;
+  auto at = [&](const std::string& p) { return p + ":" + std::to_string(line) + ": "; };
+  std::string p = variant("wneg.lens", "fields", "fields 0 5:-1", &line);
+  EXPECT_CONTAINS(message(p), at(p) + "fields: weight '-1' of '5:-1' is not a finite number >= 0");
+  p = variant("wnan.lens", "fields", "fields 0:nan 5", &line);
+  EXPECT_CONTAINS(message(p), at(p) + "fields: weight 'nan' of '0:nan' is not a finite number >= 0");
+  p = variant("wvalue.lens", "fields", "fields 0 x:1", &line);
+  EXPECT_CONTAINS(message(p), at(p) + "fields: 'x' is not a finite number");
+}
+
+}  // namespace

@@ -390,3 +390,40 @@ TEST(ZmxWrite, UnwritablePathIsNamed) {
     EXPECT_NE(std::string(e.what()).find("no_such_dir/x.zmx: cannot write"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+// Field weights: FWGN (OpticStudio) or FWGT (older Zemax), one per field slot; those of the fields
+// in use are LensFile::field_weights, and write_zmx writes them back (as FWGN) when one is not 1.
+TEST(ZmxFile, FieldWeightsAreReadAndWrittenBack) {
+  EXPECT_EQ(snell::read_zmx_lens(data("singlet_nbk7_f100.zmx")).field_weights, (std::vector<double>{1, 1}));
+  for (const std::string key : {"FWGN", "FWGT"}) {
+    const std::string p = variant("weights_" + key + ".zmx", "FWGN", key + " 1 0.25 7 1 1 1 1 1 1 1 1 1");
+    const snell::ZmxLens z = snell::read_zmx(p);
+    EXPECT_EQ(z.file.field_weights, (std::vector<double>{1, 0.25})) << key;
+    const std::string again = ::testing::TempDir() + "weights_again.zmx";
+    snell::write_zmx(z, again);
+    EXPECT_CONTAINS(snell::format_zmx(z), std::string("\nFWGN 1 0.25\n"));
+    EXPECT_EQ(snell::read_zmx_lens(again).field_weights, z.file.field_weights);
+  }
+  // Weights of 1 are not written (the file reads the same without them).
+  EXPECT_EQ(snell::format_zmx(snell::read_zmx(data("singlet_nbk7_f100.zmx"))).find("FWG"), std::string::npos);
+}
+
+TEST(ZmxFile, BadFieldWeightsNameTheFileAndLine) {
+  int line = 0;
+  std::string p = variant("fwgn_negative.zmx", "FWGN", "FWGN 1 -2 1 1 1 1 1 1 1 1 1 1", &line);
+  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FWGN: field 2 has weight -2: a weight is a finite number >= 0");
+  p = variant("fwgn_nan.zmx", "FWGN", "FWGN 1 nan", &line);
+  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FWGN: 'nan' is not a finite number");
+  p = variant("fwgt_short.zmx", "FWGN", "FWGT 1", &line);
+  EXPECT_CONTAINS(message(p), p + ":" + std::to_string(line) + ": FWGT gives 1 weights for 2 fields");
+  // The writers refuse what the readers refuse.
+  snell::ZmxLens z = snell::read_zmx(data("singlet_nbk7_f100.zmx"));
+  z.file.field_weights = {1, std::nan("")};
+  EXPECT_THROW(snell::format_zmx(z), snell::InvalidInput);
+  z.file.field_weights = {1};
+  EXPECT_THROW(snell::format_zmx(z), snell::InvalidInput);
+}
+
+}  // namespace

@@ -7,7 +7,7 @@
 // flat), conic, thickness_mm, medium_after, semi_diameter_mm, and (snell's extension) aspheric:
 // [A4, A6, … A16], at most 7, added to the conic sag (SequentialSurface::aspheric); wavelength_nm,
 // the entrance-pupil diameter, field angles ("y_deg") or (snell's extension) object heights
-// ("y_mm"), the stop surface, an object at infinity or (snell's extension) at "distance_mm". A surface key
+// ("y_mm"), (snell's extension) field weights ("weights", one per field, ≥ 0), the stop surface, an object at infinity or (snell's extension) at "distance_mm". A surface key
 // that is not one of these is an error (a misspelling must not change the lens); anything else that
 // is wrong or missing throws snell::InvalidInput naming the file and the field.
 //
@@ -29,6 +29,9 @@ struct LensFile {
   double entrance_pupil_diameter = 0;  ///< mm
   /// Angles for an object at infinity (lens.object_distance); angles or heights for a finite one.
   std::vector<Field> fields;
+  /// The fields' weights (for optimisation: snell design's merit), one per field, each finite and
+  /// ≥ 0; empty: every field weighs 1. The readers fill it from the file (1 where none is given).
+  std::vector<double> field_weights;
   int stop_surface = 1;
 };
 
