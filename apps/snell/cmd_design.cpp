@@ -48,7 +48,7 @@ constexpr std::string_view usage =
     "Optimises a lens (.lens, .zmx or neutral JSON, as snell lens reads) with snell::design's\n"
     "optimize_lens (Ceres Levenberg-Marquardt, exact derivatives through the real-ray trace) and\n"
     "prints the variables and figures before and after. Default merit: the polychromatic RMS spot\n"
-    "radius over the file's fields and weighted wavelengths (each about its field's chief ray at the\n"
+    "radius over the file's weighted fields and wavelengths (each about its field's chief ray at the\n"
     "primary), launched from the file's object through the paraxial entrance pupil of its stop, on\n"
     "the fixed image plane at the paraxial focus of the start lens (Gaussian-quadrature pupil).\n"
     "Progress: one line per iteration on standard error (a progress bar on a terminal). Ctrl-C\n"
@@ -67,7 +67,11 @@ constexpr std::string_view usage =
     "  --rings N --arms N  the Gaussian-quadrature pupil (default 4 rings, 6 arms)\n"
     "  --ray-weight W      weight of the ray merit (default 1; 0 = operands only, no rays)\n"
     "  --efl F[:W]         EFL target F mm, weight W (default 1)\n"
+    "  --bfl B[:W]         BFL target B mm (last vertex to the paraxial focus), weight W (default 1)\n"
     "  --seidel-spherical[=W]  minimise Seidel's S_I (weight W, default 1)\n"
+    "  --wavefront[=W]     minimise the RMS wavefront error (OPD about the chief ray, reference\n"
+    "                      sphere on the image plane, piston removed; weight W, default 1) over the\n"
+    "                      merit's fields and wavelengths; with --ray-weight 0 the only merit\n"
     "  --min-centre S:T[:W], --max-centre S:T[:W]\n"
     "                      the centre thickness after surface S at least / at most T mm (hinge,\n"
     "                      weight W, default 1000)\n"
@@ -157,7 +161,7 @@ std::string expand_design_file(const std::string& file, std::vector<std::string>
     else return false;
     return true;
   };
-  static const char* const single[] = {"image_z", "field", "rings", "arms", "ray_weight", "efl", "max_iterations"};
+  static const char* const single[] = {"image_z", "field", "rings", "arms", "ray_weight", "efl", "bfl", "max_iterations"};
   static const char* const repeated[] = {"vary", "min_centre", "max_centre", "min_edge", "max_edge"};
   static const char* const paths[] = {"out", "spot", "layout"};
   for (const auto& [key, v] : j.items()) {
@@ -180,7 +184,7 @@ std::string expand_design_file(const std::string& file, std::vector<std::string>
         if (!text(x, t)) return bad("expected a string (or an array of strings) in the syntax of " + option);
         out.push_back(option), out.push_back(t);
       }
-    } else if (key == "seidel_spherical") {
+    } else if (key == "seidel_spherical" || key == "wavefront") {
       if (v.is_boolean()) {
         if (v.get<bool>()) out.push_back(option);
       } else if (v.is_number()) {
@@ -192,7 +196,7 @@ std::string expand_design_file(const std::string& file, std::vector<std::string>
       if (!v.is_boolean()) return bad("expected true or false");
       if (v.get<bool>()) out.push_back(option);
     } else {
-      return bad("unknown key (lens, vary, image_z, field, rings, arms, ray_weight, efl, seidel_spherical, "
+      return bad("unknown key (lens, vary, image_z, field, rings, arms, ray_weight, efl, bfl, seidel_spherical, wavefront, "
                  "min_centre, max_centre, min_edge, max_edge, max_iterations, primary_wavelength, aim, out, spot, "
                  "layout, json)");
     }
@@ -324,9 +328,12 @@ std::string termination_name(LensDesignTermination t) {
   return "?";
 }
 
-// The quantity an operand measures in `lens` (for the report): the EFL, S_I of the marginal ray
-// of height epd / 2, or the gap (paraxial_residual.hpp's own functions, in double).
-std::optional<double> operand_value(const SequentialLens& lens, const LensOperand& op, double wl, double epd) {
+// The quantity an operand measures in `lens` (for the report): the EFL, the BFL, S_I of the
+// marginal ray of height epd / 2, or the gap (paraxial_residual.hpp's own functions, in double);
+// for the wavefront operand the RMS wavefront error (mm) over the merit's fields and wavelengths,
+// √(Σ w_f w_λ RMS² / Σ w_f w_λ), from merit_wavefront_residuals on `lens`.
+std::optional<double> operand_value(const SequentialLens& lens, const LensOperand& op, double wl, double epd,
+                                    const LensDesignProblem& problem) {
   try {
     const std::vector<ConicSurface<double>> s = conic_surfaces(lens, wl);
     const double n_object = lens.object_medium.index(wl);
@@ -335,7 +342,44 @@ std::optional<double> operand_value(const SequentialLens& lens, const LensOperan
         const double phi = paraxial_power(s, n_object);
         return phi == 0 ? std::optional<double>() : 1 / phi;
       }
+      case LensQuantity::bfl: {
+        const double b = paraxial_bfl(s, n_object);
+        return std::isfinite(b) ? std::optional<double>(b) : std::nullopt;
+      }
       case LensQuantity::seidel_spherical: return seidel_spherical(s, n_object, epd / 2);
+      case LensQuantity::wavefront_rms: {
+        LensDesignProblem at = problem;
+        at.lens = lens;
+        double sum = 0, total = 0;
+        for (const MeritField& f : at.merit.fields)
+          for (const MeritWavelength& w : at.merit.wavelengths) total += f.weight * w.weight;
+        const std::vector<double> x = [&] {
+          std::vector<double> v;
+          for (const LensVariable& var : at.variables) {
+            const SequentialSurface& sf = lens.surfaces[static_cast<std::size_t>(var.surface - 1)];
+            switch (var.parameter) {
+              case LensParameter::curvature: v.push_back(sf.curvature); break;
+              case LensParameter::conic: v.push_back(sf.conic); break;
+              case LensParameter::thickness: v.push_back(sf.thickness); break;
+              case LensParameter::aspheric: {
+                const auto k = static_cast<std::size_t>((var.order - 4) / 2);
+                v.push_back(k < sf.aspheric.size() ? sf.aspheric[k] : 0.0);
+                break;
+              }
+            }
+          }
+          return v;
+        }();
+        const std::vector<WavefrontResidual> residuals = merit_wavefront_residuals(at);
+        if (residuals.empty() || !(total > 0)) return std::nullopt;
+        for (const WavefrontResidual& r : residuals) {
+          std::vector<double> res(static_cast<std::size_t>(r.num_residuals()));
+          const double* parameters[] = {x.data()};
+          if (!r(parameters, res.data())) return std::nullopt;
+          for (const double v : res) sum += v * v;
+        }
+        return std::sqrt(sum / total);
+      }
       case LensQuantity::centre_thickness_min:
       case LensQuantity::centre_thickness_max:
       case LensQuantity::edge_thickness_min:
@@ -397,11 +441,11 @@ int design_main(Args command_line) {
   std::string path, out_prefix, spot_png, layout_png;
   std::vector<std::string> vary_texts;
   bool json = false;
-  std::optional<double> image_z, efl;
-  double efl_weight = 1, ray_weight = 1;
+  std::optional<double> image_z, efl, bfl;
+  double efl_weight = 1, bfl_weight = 1, ray_weight = 1;
   std::optional<double> field_deg;  // --field: the merit's one field (default: the file's fields)
   bool primary_only = false, aim = false;
-  std::optional<double> seidel_weight;
+  std::optional<double> seidel_weight, wavefront_weight;
   int rings = 4, arms = 6, max_iterations = 50;
   struct HingeText {
     std::string option, text;
@@ -453,6 +497,21 @@ int design_main(Args command_line) {
       if (parts.size() > 2 || !f || !std::isfinite(*f) || *f == 0 || !w || !std::isfinite(*w) || *w <= 0)
         return usage_error("--efl " + v + ": expected F[:W], F a non-zero EFL in mm, W a positive weight");
       efl = *f, efl_weight = *w;
+    } else if (a == "--bfl") {
+      if (!value(v)) return need("B[:W]");
+      const auto parts = split(v, ':');
+      const auto b = parse_double(parts[0]);
+      const auto w = parts.size() == 2 ? parse_double(parts[1]) : std::optional<double>(1.0);
+      if (parts.size() > 2 || !b || !std::isfinite(*b) || !w || !std::isfinite(*w) || *w <= 0)
+        return usage_error("--bfl " + v + ": expected B[:W], B a finite BFL in mm, W a positive weight");
+      bfl = *b, bfl_weight = *w;
+    } else if (a == "--wavefront" || a.substr(0, 12) == "--wavefront=") {
+      wavefront_weight = 1.0;
+      if (a.size() > 11) {
+        const auto w = parse_double(a.substr(12));
+        if (!w || !std::isfinite(*w) || *w <= 0) return usage_error(std::string(a) + ": the weight is not a positive number");
+        wavefront_weight = *w;
+      }
     } else if (a == "--seidel-spherical" || a.substr(0, 19) == "--seidel-spherical=") {
       seidel_weight = 1.0;
       if (a.size() > 18) {
@@ -474,7 +533,7 @@ int design_main(Args command_line) {
   if (path.empty()) return usage_error("no lens file given");
   if (vary_texts.empty()) return usage_error("no variable: give at least one --vary S:PARAM");
 #if !SNELL_CLI_HAVE_GEOMETRY || !SNELL_CLI_HAVE_DESIGN
-  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)primary_only, (void)aim, (void)ray_weight, (void)efl_weight;
+  (void)json, (void)rings, (void)arms, (void)max_iterations, (void)field_deg, (void)primary_only, (void)aim, (void)ray_weight, (void)efl_weight, (void)bfl_weight;
   std::fprintf(stderr, "snell design: this snell was built without snell::geometry or snell::design\n");
   return exit_usage;
 #else
@@ -518,14 +577,16 @@ int design_main(Args command_line) {
   const double wl = file.wavelength_um;
   problem.merit.wavelength_um = wl;
   problem.merit.epd = file.entrance_pupil_diameter;
-  // The merit's fields: --field's one angle, or every field of the file (weight 1 each: a .lens
-  // has no field weights), or on axis when the file has none. Its wavelengths: the file's with
-  // their weights (the primary among them is the chief rays' reference), or the primary alone.
+  // The merit's fields: --field's one angle, or every field of the file with the file's weight
+  // (LensFile::field_weights; 1 where it gives none), or on axis when the file has none. Its
+  // wavelengths: the file's with their weights (the primary among them is the chief rays'
+  // reference), or the primary alone.
   if (field_deg) {
     problem.merit.fields = {{Field::angle(*field_deg), 1}};
   } else if (!file.fields.empty()) {
     problem.merit.fields.clear();  // the default is one on-axis field
-    for (const Field& f : file.fields) problem.merit.fields.push_back({f, 1});
+    for (std::size_t i = 0; i < file.fields.size(); ++i)
+      problem.merit.fields.push_back({file.fields[i], i < file.field_weights.size() ? file.field_weights[i] : 1.0});
   } else {
     problem.merit.fields = {{std::isfinite(file.lens.object_distance) ? Field::object_height(0) : Field::angle(0), 1}};
   }
@@ -554,7 +615,9 @@ int design_main(Args command_line) {
     }
   }
   if (efl) problem.operands.push_back({LensQuantity::efl, *efl, efl_weight});
+  if (bfl) problem.operands.push_back({LensQuantity::bfl, *bfl, bfl_weight});
   if (seidel_weight) problem.operands.push_back({LensQuantity::seidel_spherical, 0, *seidel_weight});
+  if (wavefront_weight) problem.operands.push_back({LensQuantity::wavefront_rms, 0, *wavefront_weight});
   for (const HingeText& h : hinges) {
     LensOperand op;
     const bool edge = h.option.find("edge") != std::string::npos;
@@ -727,8 +790,8 @@ int design_main(Args command_line) {
     nlohmann::json ops = nlohmann::json::array();
     for (const LensOperand& op : problem.operands) {
       nlohmann::json o = {{"quantity", quantity_name(op.quantity)}, {"target", op.target}, {"weight", op.weight},
-                          {"before", opt(operand_value(file.lens, op, wl, problem.merit.epd))},
-                          {"after", opt(operand_value(design.lens, op, wl, problem.merit.epd))}};
+                          {"before", opt(operand_value(file.lens, op, wl, problem.merit.epd, problem))},
+                          {"after", opt(operand_value(design.lens, op, wl, problem.merit.epd, problem))}};
       if (op.surface) o["surface"] = op.surface;
       if (op.height > 0) o["height_mm"] = op.height;
       ops.push_back(std::move(o));
@@ -816,8 +879,8 @@ int design_main(Args command_line) {
     std::printf("  %-30s %24.6e   %24.6e\n", "RMS spot radius mm", sum.initial_rms, sum.final_rms);
     std::printf("  %-30s %24.12g   %24.12g\n", "EFL mm", efl_before ? *efl_before : NAN, efl_after ? *efl_after : NAN);
     for (const LensOperand& op : problem.operands) {
-      const auto b = operand_value(file.lens, op, wl, problem.merit.epd);
-      const auto af = operand_value(design.lens, op, wl, problem.merit.epd);
+      const auto b = operand_value(file.lens, op, wl, problem.merit.epd, problem);
+      const auto af = operand_value(design.lens, op, wl, problem.merit.epd, problem);
       std::string label = quantity_name(op.quantity);
       if (op.surface) label += " " + std::to_string(op.surface);
       char t[64];

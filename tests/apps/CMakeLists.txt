@@ -474,6 +474,35 @@ if(SNELL_BUILD_GEOMETRY AND TARGET snell::design)
             "-DOPTION=--vary;1:radius;--vary;2:radius;--json" -DOUTPUT=${out}/design_finite_object.json -DEXPECT_RC=0
             "-DSTDOUT_REGEX=\"merit\":\\{\"arms\":6,\"epd_mm\":[0-9.]+,\"fields\":\\[\\{\"object_height_mm\":0\\.0,\"weight\":1\\.0\\},\\{\"object_height_mm\":20\\.0,\"weight\":1\\.0\\}\\],.*\"stop_surface\":3,.*\"weight\":2\\.0.*\"rays\":144,.*\"termination\":\"convergence\""
             -P ${run_snell})
+  # The new operands. --wavefront with --ray-weight 0: a pure RMS-wavefront merit finds oracle (b)'s
+  # conic K = -n^2 too, with the wavefront error at the rounding floor; --bfl 90 bends the back
+  # surface to R = -45 (BFL = -R/(n - 1) for the flat front); a design file with "wavefront" and
+  # "bfl" (radius and conic free) lands on R = -50, K = -2.25; the file's field weights (2:0.5)
+  # are the merit's.
+  add_test(NAME snell_design_wavefront
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:conic;--field;0;--ray-weight;0;--wavefront;--json" -DOUTPUT=${out}/design_wavefront.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"operands\":\\[\\{\"after\":[0-9.]+e-1[0-9],\"before\":0\\.003[0-9]*,\"quantity\":\"wavefront_rms\",\"target\":0\\.0,\"weight\":1\\.0\\}\\].*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-2\\.2(50000000000|49999999999)[0-9]*,"
+            -P ${run_snell})
+  add_test(NAME snell_design_bfl
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:radius;--field;0;--ray-weight;0;--bfl;90" -DOUTPUT=${out}/design_bfl.txt -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=2:radius +-50 +-45(\\.0000000000[0-9]*|\\.99999999999[0-9]*)?\n.*bfl \\(target 90\\) +100 +(90|89\\.9999999999[0-9]*)\n"
+            -P ${run_snell})
+  add_test(NAME snell_design_file_new_operands
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
+            "-DOPTION=--design;${data}/oracle_b_wavefront.design.json;--json" -DOUTPUT=${out}/design_file_new_operands.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"quantity\":\"bfl\".*\"quantity\":\"wavefront_rms\".*\"termination\":\"convergence\".*\"variables\":\\[\\{\"after\":-(50|49\\.99999999999)[0-9.]*,.*\\{\"after\":-2\\.2(5000000000|4999999999)[0-9]*,"
+            -P ${run_snell})
+  add_test(NAME snell_design_field_weights
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${data}/plano_convex_weighted_fields.lens
+            "-DOPTION=--vary;2:conic;--json" -DOUTPUT=${out}/design_field_weights.json -DEXPECT_RC=0
+            "-DSTDOUT_REGEX=\"fields\":\\[\\{\"angle_deg\":0\\.0,\"weight\":1\\.0\\},\\{\"angle_deg\":2\\.0,\"weight\":0\\.5\\}\\],"
+            -P ${run_snell})
+  add_test(NAME snell_design_bad_bfl
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design -DARG=${oracle_b}
+            "-DOPTION=--vary;2:radius;--bfl;90:-1" -DOUTPUT=${out}/design_bad_bfl.txt -DEXPECT_RC=2
+            "-DSTDERR_REGEX=--bfl 90:-1: expected B\\[:W\\]" -P ${run_snell})
   add_test(NAME snell_design_file_bad_key
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=design
             "-DOPTION=--design;${data}/bad_key.design.json" -DOUTPUT=${out}/design_file_bad_key.txt -DEXPECT_RC=2
