@@ -5,6 +5,7 @@
 // on, the surface table up to `image`, after which only comments may follow. What only the whole
 // file shows (a missing aperture, wavelength, field) is checked at the end.
 #include "detail/atomic_file.hpp"
+#include "detail/lens_edges.hpp"
 #include "detail/lens_writing.hpp"
 #include <snell/core/error.hpp>
 #include <snell/core/sequential.hpp>
@@ -221,6 +222,8 @@ SnellLens read(const std::string& path) {
   std::map<std::string, Medium> glasses;
   std::optional<double> epd, fnum;
   int aperture_line = 0, stop_line = 0;
+  std::vector<int> surface_lines;  // per surface: its line, and whether a glass fills the gap after it
+  std::vector<bool> glass_after;
   enum class State { system, table, done } state = State::system;
   int object_line = 0, image_line = 0, fields_line = 0;
   // Walking the table: the medium the light is in (a mirror reflects back into it), whether it is a
@@ -298,6 +301,8 @@ SnellLens read(const std::string& path) {
       for (std::size_t i = c + 5; i < l.tokens.size(); ++i)
         s.aspheric.push_back(r.number(l, l.tokens[i], where + " A" + std::to_string(2 * (i - c - 5) + 4)));
       z.file.lens.surfaces.push_back(std::move(s));
+      surface_lines.push_back(l.number);
+      glass_after.push_back(table_glass);  // a mirror's gap is the medium before it
       continue;
     }
 
@@ -356,15 +361,26 @@ SnellLens read(const std::string& path) {
       (lower(l.tokens[1]) == "epd" ? epd : fnum) = v;
       aperture_line = l.number;
     } else if (key == "fields") {
-      // fields A1 A2 …  (angles, degrees)   or   fields height H1 H2 …  (object heights, mm)
+      // fields A1 A2 …  (angles, degrees)   or   fields height H1 H2 …  (object heights, mm);
+      // each VALUE[:WEIGHT], the field's weight (≥ 0, default 1), as on the wavelengths line.
       const bool heights = l.tokens.size() > 1 && lower(l.tokens[1]) == "height";
       const std::size_t first = heights ? 2 : 1;
       if (l.tokens.size() <= first)
         r.fail(l, heights ? "fields height: needs at least one object height (mm)"
                           : "fields: needs at least one field angle (degrees), or 'fields height H …' (mm)");
       for (std::size_t i = first; i < l.tokens.size(); ++i) {
-        const double v = r.number(l, l.tokens[i], heights ? "fields height" : "fields");
+        const std::string& t = l.tokens[i];
+        const auto colon = t.find(':');
+        const double v = r.number(l, t.substr(0, colon), heights ? "fields height" : "fields");
+        double weight = 1;
+        if (colon != std::string::npos) {
+          const auto x = parse_number(t.substr(colon + 1));
+          if (!x || *x < 0)
+            r.fail(l, "fields: weight '" + t.substr(colon + 1) + "' of '" + t + "' is not a finite number >= 0");
+          weight = *x;
+        }
         z.file.fields.push_back(heights ? Field::object_height(v) : Field::angle(v));
+        z.file.field_weights.push_back(weight);
       }
       fields_line = l.number;
     } else if (key == "glass") {
@@ -399,6 +415,10 @@ SnellLens read(const std::string& path) {
   if (state == State::system) r.fail("no 'object infinity' line: the surface table is missing");
   if (state == State::table) r.fail_at(last, "the file ends inside the surface table: no 'image' line");
   if (z.file.lens.surfaces.empty()) r.fail_at(image_line, "image: no surface between 'object' (line " + std::to_string(object_line) + ") and 'image'");
+  for (std::size_t i = 0; i < z.file.lens.surfaces.size(); ++i)
+    if (const std::string crossing = glass_after[i] ? detail::edge_crossing(z.file.lens, i) : std::string();
+        !crossing.empty())
+      r.fail_at(surface_lines[i], "surface " + std::to_string(i + 1) + ": " + crossing);
   if (z.wavelengths.empty()) r.fail("no 'wavelengths' line");
   if (z.file.fields.empty()) r.fail("no 'fields' line");
   if (std::isinf(z.file.lens.object_distance))
@@ -598,7 +618,10 @@ std::string format_snell_lens(const SnellLens& z) {
   else out += "aperture    epd " + finite(f.entrance_pupil_diameter, "entrance-pupil diameter") + "\n";
   const bool heights = f.fields.front().kind == Field::Kind::object_height;
   out += heights ? "fields      height" : "fields     ";
-  for (const Field& field : f.fields) (out += ' ') += finite(field.value, heights ? "object height" : "field angle");
+  for (std::size_t i = 0; i < f.fields.size(); ++i) {
+    (out += ' ') += finite(f.fields[i].value, heights ? "object height" : "field angle");
+    if (!f.field_weights.empty() && f.field_weights[i] != 1) out += ":" + finite(f.field_weights[i], "field weight");
+  }
   out += "\n" + w.glass_lines();
   out += "object      " + (std::isinf(f.lens.object_distance) ? std::string("infinity")
                                                               : finite(f.lens.object_distance, "object distance")) +

@@ -134,6 +134,15 @@ TEST(MirrorLensFiles, ErrorsNameTheFileAndLine) {
                 .find(p + ":8: surface 2: thickness 5 inside 'N-BK7' is not negative"),
             std::string::npos)
       << message([&] { (void)snell::read_snell_lens(p); });
+  // Surfaces crossing inside the glass after the mirror: the physical edge thickness there is
+  // −(t + sag₃(25) − sag₂(25)) = −(−0.1 − 1.0434 + 1.2531) ≈ −0.11 mm.
+  text = kMangin;
+  text.replace(text.find("-250  -5"), 8, "-250  -0.1");
+  p = write_text("mangin_crossing.lens", text);
+  EXPECT_NE(message([&] { (void)snell::read_snell_lens(p); })
+                .find(p + ":8: surface 2: surfaces 2 and 3 cross: the edge thickness at height 25 mm"),
+            std::string::npos)
+      << message([&] { (void)snell::read_snell_lens(p); });
   // `mirror` is reserved as a glass name.
   text = kMangin;
   text.replace(text.find("object"), 0, "glass mirror constant 1.5\n");

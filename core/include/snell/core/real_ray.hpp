@@ -69,6 +69,15 @@ int final_direction_sign(const std::vector<ConicSurface<S>>& surfaces) {
   return final_direction_sign(std::span<const ConicSurface<S>>(surfaces));
 }
 
+/// The index after a surface, signed as sequential.cpp's paraxial trace signs it: −n at a mirror
+/// (n the signed index before it), else index_after with the sign of n (negative while the light
+/// travels towards −z). For the paraxial operands (design/paraxial_residual.hpp) and the exit pupil
+/// of the wavefront operand.
+template <class S>
+double signed_index_after(const ConicSurface<S>& s, double n) {
+  return s.mirror ? -n : std::copysign(s.index_after, n);
+}
+
 /// The end of a ray: on the plane z = z_plane when it arrived, else where it stopped.
 template <class S>
 struct ConicRay {
@@ -76,6 +85,9 @@ struct ConicRay {
   int surface = 0;     ///< 1-based surface where it stopped (fate != arrived)
   Vec3<S> point{};     ///< on the plane z = z_plane when arrived
   Vec3<S> direction{}; ///< unit, after the last surface
+  /// Σ n·t from the origin to the last surface (t signed), as RealRay::optical_path, when arrived
+  S optical_path{};
+  Vec3<S> last_surface_point{};  ///< on the last surface (absolute z), when arrived
 };
 
 /// Where a line meets a conic through the origin (its vertex), F(p) = c (x² + y² + (1 + k) z²)
@@ -265,6 +277,7 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
       }
       d = out.direction;
     }
+    r.optical_path += S(n) * hit->t;  // |d| = 1, so t is the signed length
     o = Vec3<S>(q.x, q.y, q.z + z_vertex);
     n = s.index_after;
     z_vertex += s.thickness;
@@ -272,6 +285,7 @@ ConicRay<S> trace_conic_ray(std::span<const ConicSurface<S>> surfaces, double in
   const S t = (S(z_plane) - o.z) / d.z;
   r.point = o + t * d;
   r.direction = d;
+  r.last_surface_point = o;
   return r;
 }
 
