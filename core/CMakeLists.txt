@@ -24,5 +24,10 @@ snell_add_library(core
 # transformations need every operation rounded as written, so no contraction into FMAs (also
 # what makes its target clones bit-identical); its square roots take non-negative arguments
 # only, so errno handling would only stop them from vectorising (-fopenmp-simd honours the batch
-# loop's `omp simd`; no OpenMP runtime is involved). None of this changes a result.
-set_source_files_properties(src/refraction.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-fopenmp-simd")
+# loop's `omp simd`; no OpenMP runtime is involved). -fno-trapping-math lets GCC if-convert the
+# kernel's selects without AVX-512 masks: with the default -ftrapping-math it keeps a few of
+# them as branches (a floating-point operation on the untaken side "could trap"), and the
+# AVX2 (x86-64-v3) clone of the batch loop then did not vectorise at all. Nothing reads the
+# floating-point exception flags. None of this changes a result.
+set_source_files_properties(src/refraction.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fopenmp-simd")
