@@ -5,8 +5,10 @@
 // Input sets (fixed seed, 4096 cases each, cycled):
 //   random        d and n uniform on the sphere, n1 and n2 uniform in [1, 2.5]
 //   near_critical incidence within 1e-12 .. 1e-4 rad of the critical angle (n1 = 1.5, n2 = 1)
-// Each benchmark reports items/s (refractions per second); the ratio certified/textbook is printed
-// at the end as the figure the issue asks for (target >= 0.7 on random inputs).
+//   huge_tiny     the random cases with d and n scaled by 10^e, e uniform in [-150, 150]
+// Each benchmark reports items/s (refractions per second); each one's ratio to the textbook batch
+// loop on the same set is printed at the end as the figure the issue asks for (target >= 0.7 on
+// random inputs).
 #include <snell/core/exactness.hpp>
 #include <snell/core/refraction.hpp>
 
@@ -17,6 +19,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -58,9 +62,23 @@ std::vector<Case> near_critical_cases() {
   return cases;
 }
 
+// The random cases with d and n scaled by 10^e, e uniform in [-150, 150] for each: lengths far
+// outside the vector kernel's range [2^-60, 2^60] (the scalar tiers rescale them).
+std::vector<Case> huge_tiny_cases() {
+  std::mt19937_64 rng(150);
+  std::uniform_real_distribution<double> exponent(-150, 150);
+  std::vector<Case> cases = random_cases();
+  for (Case& c : cases) {
+    c.d = c.d * std::pow(10.0, exponent(rng));
+    c.n = c.n * std::pow(10.0, exponent(rng));
+  }
+  return cases;
+}
+
 const std::vector<Case>& cases_for(int set) {
-  static const std::vector<Case> random = random_cases(), critical = near_critical_cases();
-  return set == 0 ? random : critical;
+  static const std::vector<Case> random = random_cases(), critical = near_critical_cases(),
+                                 huge_tiny = huge_tiny_cases();
+  return set == 0 ? random : set == 1 ? critical : huge_tiny;
 }
 
 void BM_Textbook(benchmark::State& state) {
@@ -120,19 +138,56 @@ void BM_CertifiedBatch(benchmark::State& state) {
   std::vector<snell::RefractionQuery> queries;
   for (const Case& c : cases) queries.push_back({c.d, c.n, c.n1, c.n2});
   std::vector<snell::Refraction<double>> out(cases.size());
+  const auto before = snell::exactness_counters();
   for (auto _ : state) {
     snell::refract(queries, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations() * std::int64_t(cases.size()));
+  const auto after = snell::exactness_counters();
+  const double fast = double(after.fast - before.fast), exact = double(after.exact - before.exact);
+  state.counters["exact"] = exact / (fast + exact);
 }
 
-BENCHMARK(BM_Textbook)->ArgName("near_critical")->Arg(0)->Arg(1);
-BENCHMARK(BM_TextbookBatch)->ArgName("near_critical")->Arg(0)->Arg(1);
-BENCHMARK(BM_CertifiedBatch)->ArgName("near_critical")->Arg(0)->Arg(1);
-BENCHMARK(BM_Certified)->ArgName("near_critical")->Arg(0)->Arg(1);
-BENCHMARK(BM_CertifiedInteract)->ArgName("near_critical")->Arg(0)->Arg(1);
+// Argument: the input set (0 random, 1 near critical, 2 huge/tiny).
+BENCHMARK(BM_Textbook)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_TextbookBatch)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_CertifiedBatch)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_Certified)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_CertifiedInteract)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
+
+// The console output, then each benchmark's throughput over the textbook batch loop's on the same
+// input set, from this run (the figure docs/BENCHMARKS.md records).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const auto it = run.counters.find("items_per_second");
+      if (it != run.counters.end()) rates_.emplace_back(run.benchmark_name(), double(it->second));
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\nthroughput over BM_TextbookBatch on the same set, this run:\n");
+    for (const auto& [name, rate] : rates_) {
+      const std::string set = name.substr(name.find('/'));
+      double base = 0;
+      for (const auto& [other, other_rate] : rates_)
+        if (other == "BM_TextbookBatch" + set) base = other_rate;
+      if (base > 0) std::printf("  %-32s %8.2f M/s  %6.3f x\n", name.c_str(), rate / 1e6, rate / base);
+    }
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>> rates_;
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+}

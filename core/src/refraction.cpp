@@ -69,6 +69,11 @@ Interaction<double> to_interaction(const kernel::Result& r, double n1, double n2
   return out;
 }
 
+bool kernel_in_range(const Vec3d& d, const Vec3d& n, double n1, double n2) {
+  return kernel::in_range(d.x, d.y, d.z) && kernel::in_range(n.x, n.y, n.z) &&
+         kernel::in_range(n1, n2, n2);
+}
+
 template <unsigned W>
 kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) {
   return kernel::kernel<W>(d.x, d.y, d.z, n.x, n.y, n.z, n1, n2);
@@ -79,8 +84,7 @@ kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) 
 // the kernel's range are scaled by powers of two first: exact, and the answer is unchanged.
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 bool fast_path(Vec3d d, Vec3d n, double n1, double n2, unsigned want, kernel::Result& r) {
-  if (!(kernel::in_range(d.x, d.y, d.z) && kernel::in_range(n.x, n.y, n.z) &&
-        kernel::in_range(n1, n2, n2))) {
+  if (!kernel_in_range(d, n, n1, n2)) {
     const double sd = kernel::unit_scale(d.x, d.y, d.z), sn = kernel::unit_scale(n.x, n.y, n.z);
     const double si = kernel::unit_scale(n1, n2, n2);
     if (sd == 0 || sn == 0 || si == 0) return false;
@@ -224,8 +228,16 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
         ++counters.fast;
         continue;
       }
-      ++counters.exact;
+      // A declined lane: inputs outside the vector kernel's range go through the scalar tiers,
+      // which rescale them by powers of two first (exact; the same kernel, so the same bits as
+      // the scalar form) and fall back to exact arithmetic only if that declines too. In range,
+      // the scalar fast path would decline the same way, so the exact fallback runs directly.
       const RefractionQuery& q = queries[start + i];
+      if (!detail::kernel_in_range(q.d, q.n, q.n1, q.n2)) {
+        out[start + i] = detail::certified(q.d, q.n, q.n1, q.n2, detail::want_refraction).refraction;
+        continue;
+      }
+      ++counters.exact;
       out[start + i] = detail::interact_exact(q.d, q.n, q.n1, q.n2).refraction;
     }
   }
