@@ -135,9 +135,9 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
   return interact_exact(d, n, n1, n2);
 }
 
-// Tier 1 for a block of rays: the queries are staged as structure-of-arrays so that the kernel
-// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes the kernel declines are
-// marked in `certified` for the caller to finish exactly.
+// Tier 1 for a block of rays: the queries are staged as structure-of-arrays (rescaled like
+// fast_path() when out of range) so that the kernel loop vectorises (each lane is the scalar
+// kernel, bit for bit). Lanes the kernel declines are marked in `certified` for the caller.
 constexpr std::size_t kBlock = 64;
 
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
@@ -146,23 +146,31 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
   double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
       n2[kBlock];
   for (std::size_t i = 0; i < count; ++i) {
-    const RefractionQuery& q = queries[i];
+    RefractionQuery q = queries[i];
+    if (!kernel_in_range(q.d, q.n, q.n1, q.n2)) [[unlikely]] {
+      // Rescaled by powers of two as fast_path() does (exact: T and cos θt do not change).
+      // Where that cannot bring a vector into range the lane stays as it is and is declined.
+      const double sd = kernel::unit_scale(q.d.x, q.d.y, q.d.z);
+      const double sn = kernel::unit_scale(q.n.x, q.n.y, q.n.z);
+      const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
+      if (sd != 0 && sn != 0 && si != 0) q = {q.d * sd, q.n * sn, q.n1 * si, q.n2 * si};
+    }
     dx[i] = q.d.x, dy[i] = q.d.y, dz[i] = q.d.z, nx[i] = q.n.x, ny[i] = q.n.y, nz[i] = q.n.z;
     n1[i] = q.n1, n2[i] = q.n2;
   }
-  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], eta[kBlock], tir[kBlock], ok[kBlock];
+  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
 #pragma omp simd
   for (std::size_t i = 0; i < count; ++i) {
     const kernel::Result r =
         kernel::kernel<want_refraction>(dx[i], dy[i], dz[i], nx[i], ny[i], nz[i], n1[i], n2[i]);
-    tx[i] = r.t[0], ty[i] = r.t[1], tz[i] = r.t[2], ct[i] = r.cos_t, eta[i] = n1[i] / n2[i];
+    tx[i] = r.t[0], ty[i] = r.t[1], tz[i] = r.t[2], ct[i] = r.cos_t;
     tir[i] = r.tir ? 1.0 : 0.0, ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
   }
   for (std::size_t i = 0; i < count; ++i) {
     out[i].crossing = tir[i] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
     out[i].direction = {tx[i], ty[i], tz[i]};
     out[i].cos_t = ct[i];
-    out[i].eta = eta[i];
+    out[i].eta = queries[i].n1 / queries[i].n2;  // of the given indices, as the scalar form
     certified[i] = ok[i] != 0;
   }
 }
@@ -228,15 +236,9 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
         ++counters.fast;
         continue;
       }
-      // A declined lane: inputs outside the vector kernel's range go through the scalar tiers,
-      // which rescale them by powers of two first (exact; the same kernel, so the same bits as
-      // the scalar form) and fall back to exact arithmetic only if that declines too. In range,
-      // the scalar fast path would decline the same way, so the exact fallback runs directly.
+      // A declined lane: refract_block ran it exactly as the scalar fast path would (rescaled
+      // when out of range), so the exact fallback follows directly, as in the scalar form.
       const RefractionQuery& q = queries[start + i];
-      if (!detail::kernel_in_range(q.d, q.n, q.n1, q.n2)) {
-        out[start + i] = detail::certified(q.d, q.n, q.n1, q.n2, detail::want_refraction).refraction;
-        continue;
-      }
       ++counters.exact;
       out[start + i] = detail::interact_exact(q.d, q.n, q.n1, q.n2).refraction;
     }
