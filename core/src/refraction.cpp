@@ -15,8 +15,11 @@
 #include "refraction_kernel.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -69,8 +72,9 @@ Interaction<double> to_interaction(const kernel::Result& r, double n1, double n2
   return out;
 }
 
+// Bitwise &, no branches: the batch staging loop tests every lane.
 bool kernel_in_range(const Vec3d& d, const Vec3d& n, double n1, double n2) {
-  return kernel::in_range(d.x, d.y, d.z) && kernel::in_range(n.x, n.y, n.z) &&
+  return kernel::in_range(d.x, d.y, d.z) & kernel::in_range(n.x, n.y, n.z) &
          kernel::in_range(n1, n2, n2);
 }
 
@@ -114,6 +118,26 @@ inline bool valid_inputs(const Vec3d& d, const Vec3d& n, double n1, double n2) {
 }
 
 namespace {
+// Whether every query is valid (valid_inputs for each), on the bits of the eight doubles: an
+// exponent of all ones is an infinity or a NaN, a vector whose magnitude bits are all zero is
+// ±0, an index with the sign bit set or all magnitude bits zero is not positive. Integer
+// operations only, so that the loop vectorises.
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+bool all_valid(const RefractionQuery* queries, std::size_t count) {
+  static_assert(sizeof(RefractionQuery) == 8 * sizeof(double));
+  constexpr std::uint64_t kExp = 0x7ff0000000000000, kAbs = 0x7fffffffffffffff;
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto a = std::bit_cast<std::array<std::uint64_t, 8>>(queries[i]);
+    for (int k = 0; k < 8; ++k) bad |= std::uint64_t((a[k] & kExp) == kExp);
+    bad |= std::uint64_t(((a[0] | a[1] | a[2]) & kAbs) == 0) |
+           std::uint64_t(((a[3] | a[4] | a[5]) & kAbs) == 0);
+    bad |= (a[6] >> 63) | std::uint64_t((a[6] & kAbs) == 0) | (a[7] >> 63) |
+           std::uint64_t((a[7] & kAbs) == 0);
+  }
+  return bad == 0;
+}
+
 // The common case is one cheap test; the messages are built only when it fails.
 void validate(const Vec3d& d, const Vec3d& n, double n1, double n2, const char* fn) {
   if (valid_inputs(d, n, n1, n2)) [[likely]] return;
@@ -135,43 +159,70 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
   return interact_exact(d, n, n1, n2);
 }
 
-// Tier 1 for a block of rays: the queries are staged as structure-of-arrays (rescaled like
-// fast_path() when out of range) so that the kernel loop vectorises (each lane is the scalar
-// kernel, bit for bit). Lanes the kernel declines are marked in `certified` for the caller.
+// Tier 1 for a block of rays: the queries are staged as structure-of-arrays so that the kernel
+// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes the kernel declines for
+// range (a vector outside [2^-60, 2^60]) are rescaled by powers of two as fast_path() does
+// (exact: T and cos θt do not change) and run again, together, through the same loop. Lanes
+// still declined are marked in `certified` for the caller to finish exactly.
 constexpr std::size_t kBlock = 64;
+
+struct Lanes {
+  double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
+      n2[kBlock];
+  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
+};
+
+// The vector loop, inlined into each clone of refract_block.
+[[gnu::always_inline]] inline void kernel_lanes(Lanes& l, std::size_t count) {
+#pragma omp simd
+  for (std::size_t i = 0; i < count; ++i) {
+    const kernel::Result r = kernel::kernel<want_refraction>(l.dx[i], l.dy[i], l.dz[i], l.nx[i],
+                                                             l.ny[i], l.nz[i], l.n1[i], l.n2[i]);
+    l.tx[i] = r.t[0], l.ty[i] = r.t[1], l.tz[i] = r.t[2], l.ct[i] = r.cos_t;
+    l.tir[i] = r.tir ? 1.0 : 0.0, l.ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+  }
+}
 
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
-  double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
-      n2[kBlock];
+  Lanes l;
   for (std::size_t i = 0; i < count; ++i) {
-    RefractionQuery q = queries[i];
-    if (!kernel_in_range(q.d, q.n, q.n1, q.n2)) [[unlikely]] {
-      // Rescaled by powers of two as fast_path() does (exact: T and cos θt do not change).
-      // Where that cannot bring a vector into range the lane stays as it is and is declined.
-      const double sd = kernel::unit_scale(q.d.x, q.d.y, q.d.z);
-      const double sn = kernel::unit_scale(q.n.x, q.n.y, q.n.z);
-      const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
-      if (sd != 0 && sn != 0 && si != 0) q = {q.d * sd, q.n * sn, q.n1 * si, q.n2 * si};
-    }
-    dx[i] = q.d.x, dy[i] = q.d.y, dz[i] = q.d.z, nx[i] = q.n.x, ny[i] = q.n.y, nz[i] = q.n.z;
-    n1[i] = q.n1, n2[i] = q.n2;
+    const RefractionQuery& q = queries[i];
+    l.dx[i] = q.d.x, l.dy[i] = q.d.y, l.dz[i] = q.d.z, l.nx[i] = q.n.x, l.ny[i] = q.n.y,
+    l.nz[i] = q.n.z, l.n1[i] = q.n1, l.n2[i] = q.n2;
   }
-  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
-#pragma omp simd
+  kernel_lanes(l, count);
   for (std::size_t i = 0; i < count; ++i) {
-    const kernel::Result r =
-        kernel::kernel<want_refraction>(dx[i], dy[i], dz[i], nx[i], ny[i], nz[i], n1[i], n2[i]);
-    tx[i] = r.t[0], ty[i] = r.t[1], tz[i] = r.t[2], ct[i] = r.cos_t;
-    tir[i] = r.tir ? 1.0 : 0.0, ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+    out[i].crossing = l.tir[i] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[i], l.ty[i], l.tz[i]};
+    out[i].cos_t = l.ct[i];
+    out[i].eta = queries[i].n1 / queries[i].n2;
+    certified[i] = l.ok[i] != 0;
   }
+  // The second pass, for declined lanes out of range (none, in the common case).
+  std::size_t lane[kBlock], m = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    out[i].crossing = tir[i] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {tx[i], ty[i], tz[i]};
-    out[i].cos_t = ct[i];
-    out[i].eta = queries[i].n1 / queries[i].n2;  // of the given indices, as the scalar form
-    certified[i] = ok[i] != 0;
+    if (certified[i]) continue;
+    const RefractionQuery& q = queries[i];
+    if (kernel_in_range(q.d, q.n, q.n1, q.n2)) continue;
+    const double sd = kernel::unit_scale(q.d.x, q.d.y, q.d.z);
+    const double sn = kernel::unit_scale(q.n.x, q.n.y, q.n.z);
+    const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
+    if (sd == 0 || sn == 0 || si == 0) continue;  // cannot be brought into range
+    l.dx[m] = q.d.x * sd, l.dy[m] = q.d.y * sd, l.dz[m] = q.d.z * sd;
+    l.nx[m] = q.n.x * sn, l.ny[m] = q.n.y * sn, l.nz[m] = q.n.z * sn;
+    l.n1[m] = q.n1 * si, l.n2[m] = q.n2 * si;
+    lane[m++] = i;
+  }
+  if (m == 0) return;
+  kernel_lanes(l, m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = lane[k];
+    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
+    out[i].cos_t = l.ct[k];
+    certified[i] = l.ok[k] != 0;
   }
 }
 
@@ -210,14 +261,9 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
     throw InvalidInput("refract: " + std::to_string(queries.size()) + " queries but room for " +
                        std::to_string(out.size()) + " results");
   }
-  // One vectorisable pass says whether every query is valid; only if one is not are the queries
+  // One vectorised pass says whether every query is valid; only if one is not are the queries
   // checked one by one, to name the first bad one.
-  bool all_valid = true;
-#pragma omp simd reduction(&& : all_valid)
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const RefractionQuery& q = queries[i];
-    all_valid = all_valid && detail::valid_inputs(q.d, q.n, q.n1, q.n2);
-  }
+  const bool all_valid = detail::all_valid(queries.data(), queries.size());
   for (std::size_t i = 0; !all_valid && i < queries.size(); ++i) {
     const RefractionQuery& q = queries[i];
     try {
