@@ -192,16 +192,38 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     l.dx[i] = q.d.x, l.dy[i] = q.d.y, l.dz[i] = q.d.z, l.nx[i] = q.n.x, l.ny[i] = q.n.y,
     l.nz[i] = q.n.z, l.n1[i] = q.n1, l.n2[i] = q.n2;
   }
-  kernel_lanes(l, count);
+  // Lanes that are certainly TIR (the plain-double filter) are finished here: the kernel would
+  // return the same (TIR, zero direction and cos θt), and so would the exact fallback. The rest
+  // move to the front, in order, for the kernel loop.
+  double sure_tir[kBlock];
+#pragma omp simd
+  for (std::size_t i = 0; i < count; ++i)
+    sure_tir[i] = kernel::certainly_tir(l.dx[i], l.dy[i], l.dz[i], l.nx[i], l.ny[i], l.nz[i],
+                                        l.n1[i], l.n2[i]) ? 1.0 : 0.0;
+  std::size_t lane[kBlock], m = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    out[i].crossing = l.tir[i] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {l.tx[i], l.ty[i], l.tz[i]};
-    out[i].cos_t = l.ct[i];
     out[i].eta = queries[i].n1 / queries[i].n2;
-    certified[i] = l.ok[i] != 0;
+    if (sure_tir[i] != 0) {
+      out[i].crossing = Crossing::total_internal_reflection;
+      out[i].direction = {0.0, 0.0, 0.0};
+      out[i].cos_t = 0.0;
+      certified[i] = true;
+      continue;
+    }
+    l.dx[m] = l.dx[i], l.dy[m] = l.dy[i], l.dz[m] = l.dz[i], l.nx[m] = l.nx[i];
+    l.ny[m] = l.ny[i], l.nz[m] = l.nz[i], l.n1[m] = l.n1[i], l.n2[m] = l.n2[i];
+    lane[m++] = i;
+  }
+  kernel_lanes(l, m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = lane[k];
+    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
+    out[i].cos_t = l.ct[k];
+    certified[i] = l.ok[k] != 0;
   }
   // The second pass, for declined lanes out of range (none, in the common case).
-  std::size_t lane[kBlock], m = 0;
+  m = 0;
   for (std::size_t i = 0; i < count; ++i) {
     if (certified[i]) continue;
     const RefractionQuery& q = queries[i];

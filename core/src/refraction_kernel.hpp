@@ -116,6 +116,32 @@ constexpr double kSlack = 1.001;              // for bounds evaluated from appro
 
 enum Want : unsigned { refraction = 1, reflection = 2, fresnel = 4 };
 
+// A cheaper filter in plain double for the batch form: true only when the input is certainly
+// totally internally reflected (K < 0, and d·n != 0 so that it is not tangent), for inputs in
+// range. Such a lane needs no direction; everything else goes to kernel<>(), which decides
+// again (and may decide TIR too). The bound, with u = 2^-53 and γk = k u / (1 - k u):
+//  - D², N² (sums of squares) and g = (n2 - n1)(n2 + n1) have relative error <= γ3 each, so
+//    A = (g D²) N² has relative error <= γ11;
+//  - p = d·n has absolute error e <= γ3 P, P = Σ|d_i n_i| (the computed P is within γ3 too);
+//    p² then (2 γ3 + γ3² + u (1 + γ3)²) P² <= 7.01 u P², and B = n1² p² at most 9.1 u n1² P²;
+//  - the sum K = A + B rounds once more, by u (|A| + |B|);
+// so |K - K̂| <= 14 u |Â| + 11 u (1 + 8u) n1² P̂²: below the 32 u (|Â| + n1² P̂²) tested
+// (which also covers the roundings of the test itself). p != 0 is certain when
+// |p̂| > 8 u P̂ >= γ3 P. In range (see in_range) nothing overflows or underflows: every product
+// is a normal double or an exact 0.
+inline bool certainly_tir(double dx, double dy, double dz, double nx, double ny, double nz,
+                          double n1, double n2) {
+  const bool in = in_range(dx, dy, dz) & in_range(nx, ny, nz) & in_range(n1, n2, n2);
+  const double D2 = dx * dx + dy * dy + dz * dz, N2 = nx * nx + ny * ny + nz * nz;
+  const double p = dx * nx + dy * ny + dz * nz;
+  const double P = std::fabs(dx * nx) + std::fabs(dy * ny) + std::fabs(dz * nz);
+  const double g = (n2 - n1) * (n2 + n1);
+  const double A = g * D2 * N2, n1sq = n1 * n1;
+  const double K = A + n1sq * (p * p);
+  const double e_K = 0x1p-48 * (std::fabs(A) + n1sq * (P * P));  // 32 u (|A| + n1² P²)
+  return in & (std::fabs(p) > 0x1p-50 * P) & (K < -e_K);
+}
+
 struct Result {
   bool certified = false;
   bool tir = false;
