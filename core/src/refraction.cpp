@@ -15,14 +15,13 @@
 #include "refraction_kernel.hpp"
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace snell {
 
@@ -118,22 +117,26 @@ inline bool valid_inputs(const Vec3d& d, const Vec3d& n, double n1, double n2) {
 }
 
 namespace {
-// Whether every query is valid (valid_inputs for each), on the bits of the eight doubles: an
+// Whether every query is valid (valid_inputs for each), on the bits of its eight doubles: an
 // exponent of all ones is an infinity or a NaN, a vector whose magnitude bits are all zero is
 // ±0, an index with the sign bit set or all magnitude bits zero is not positive. Integer
-// operations only, so that the loop vectorises.
+// operations on the words as they lie in memory (GCC's may_alias), so that the loop vectorises.
+using Word = std::uint64_t __attribute__((may_alias));
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 bool all_valid(const RefractionQuery* queries, std::size_t count) {
-  static_assert(sizeof(RefractionQuery) == 8 * sizeof(double));
+  static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) &&
+                std::is_standard_layout_v<RefractionQuery>);
   constexpr std::uint64_t kExp = 0x7ff0000000000000, kAbs = 0x7fffffffffffffff;
+  const Word* w = reinterpret_cast<const Word*>(queries);
   std::uint64_t bad = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const auto a = std::bit_cast<std::array<std::uint64_t, 8>>(queries[i]);
-    for (int k = 0; k < 8; ++k) bad |= std::uint64_t((a[k] & kExp) == kExp);
-    bad |= std::uint64_t(((a[0] | a[1] | a[2]) & kAbs) == 0) |
-           std::uint64_t(((a[3] | a[4] | a[5]) & kAbs) == 0);
-    bad |= (a[6] >> 63) | std::uint64_t((a[6] & kAbs) == 0) | (a[7] >> 63) |
-           std::uint64_t((a[7] & kAbs) == 0);
+  for (std::size_t i = 0; i < count; ++i, w += 8) {
+    std::uint64_t b = 0;
+    for (int k = 0; k < 8; ++k) b |= ((w[k] & kExp) == kExp) ? 1 : 0;
+    b |= (((w[0] | w[1] | w[2]) & kAbs) == 0) ? 1 : 0;  // d = 0
+    b |= (((w[3] | w[4] | w[5]) & kAbs) == 0) ? 1 : 0;  // n = 0
+    b |= (w[6] | w[7]) >> 63;                             // a negative index
+    b |= (((w[6] & kAbs) == 0) | ((w[7] & kAbs) == 0)) ? 1 : 0;  // a zero index
+    bad |= b;
   }
   return bad == 0;
 }

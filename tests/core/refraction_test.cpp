@@ -441,4 +441,40 @@ TEST(RefractionBatch, BadQueryThrowsNamingItsIndexBeforeWritingAnything) {
   EXPECT_THROW(snell::refract(queries, small), snell::InvalidInput);
 }
 
+TEST(RefractionBatch, EveryKindOfBadQueryIsFoundWhereverItIs) {
+  // The batch form's validity pass works on the bits of the doubles; it must agree with the
+  // scalar validation for each field and each kind of bad value.
+  auto has = [](const std::string& msg, const char* what) { return msg.find(what) != std::string::npos; };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const snell::RefractionQuery good{{0.6, 0, -0.8}, {0, 0, 1}, 1.0, 1.5};
+  for (std::size_t field = 0; field < 8; ++field)
+    for (double bad : {nan, -nan, inf, -inf}) {
+      std::vector<snell::RefractionQuery> queries(70, good);
+      snell::RefractionQuery& q = queries[65];
+      double* const fields[8] = {&q.d.x, &q.d.y, &q.d.z, &q.n.x, &q.n.y, &q.n.z, &q.n1, &q.n2};
+      *fields[field] = bad;
+      std::vector<snell::Refraction<double>> out(queries.size());
+      EXPECT_TRUE(has(message_of([&] { snell::refract(queries, out); }), "query 65: refract:"))
+          << field << ' ' << bad;
+    }
+  for (int which = 0; which < 6; ++which) {
+    std::vector<snell::RefractionQuery> queries(70, good);
+    snell::RefractionQuery& q = queries[3];
+    if (which == 0) q.d = {0, -0.0, 0};
+    if (which == 1) q.n = {-0.0, 0, 0};
+    if (which == 2) q.n1 = 0;
+    if (which == 3) q.n2 = -0.0;
+    if (which == 4) q.n1 = -1e-300;
+    if (which == 5) q.n2 = -2;
+    std::vector<snell::Refraction<double>> out(queries.size());
+    EXPECT_TRUE(has(message_of([&] { snell::refract(queries, out); }), "query 3: refract:")) << which;
+  }
+  // Subnormal components and a subnormal index are valid.
+  std::vector<snell::RefractionQuery> queries(5, good);
+  queries[1].d = {4.9e-324, 0, -1}, queries[2].n1 = 4.9e-324;
+  std::vector<snell::Refraction<double>> out(queries.size());
+  EXPECT_NO_THROW(snell::refract(queries, out));
+}
+
 }  // namespace
