@@ -163,10 +163,11 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
 }
 
 // Tier 1 for a block of rays: the queries are staged as structure-of-arrays so that the kernel
-// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes the kernel declines for
-// range (a vector outside [2^-60, 2^60]) are rescaled by powers of two as fast_path() does
-// (exact: T and cos θt do not change) and run again, together, through the same loop. Lanes
-// still declined are marked in `certified` for the caller to finish exactly.
+// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes a plain-double filter
+// finds certainly TIR are finished without it. Lanes the kernel declines for range (a vector
+// outside [2^-60, 2^60]) are rescaled by powers of two as fast_path() does (exact: T and cos θt
+// do not change) and run again, together, through the same loop. Lanes still declined are
+// marked in `certified` for the caller to finish exactly.
 constexpr std::size_t kBlock = 64;
 
 struct Lanes {
