@@ -120,19 +120,34 @@ class CapturedOpenMeshConsole {
   bool had_cout_[3] = {false, false, false};
 };
 
-// OFF allows '#' comments and blank lines anywhere; OpenMesh 9's OFF reader does not skip them (it
-// then reads no vertex at all), so it is given the file without them. Nothing else changes.
-std::string without_off_comments(const std::string& data) {
+// OFF allows '#' comments and blank lines anywhere, and the counts on the header's own line
+// ("OFF 8 6 0"). OpenMesh 9's OFF reader does neither: it reads no vertex at all after a comment,
+// and it takes the counts from the line after the keyword, so counts beside it are lost and the
+// next line's numbers become the counts (a vertex line "-1 0 0" read as 2^32 - 1 vertices made it
+// loop for ever: fuzz finding 10). It is therefore given the file without comments and blank
+// lines, with the keyword alone on the first line. Nothing else changes.
+std::string off_for_openmesh(const std::string& data) {
   std::string out;
-  out.reserve(data.size());
+  out.reserve(data.size() + 1);
   std::size_t pos = 0;
+  bool header = true;
   while (pos < data.size()) {
     const std::size_t end = std::min(data.find('\n', pos), data.size());
     std::string_view line(data.data() + pos, end - pos);
     line = line.substr(0, line.find('#'));
-    if (line.find_first_not_of(" \t\r") != std::string_view::npos) {
-      out.append(line);
-      out += '\n';
+    if (const std::size_t first = line.find_first_not_of(" \t\r"); first != std::string_view::npos) {
+      if (header) {  // the keyword (scan_off has checked it), then whatever follows it, if anything
+        const std::size_t keyword_end = std::min(line.find_first_of(" \t\r", first), line.size());
+        out.append(line.substr(first, keyword_end - first));
+        out += '\n';
+        line.remove_prefix(keyword_end);
+        header = false;
+        if (line.find_first_not_of(" \t\r") == std::string_view::npos) line = {};
+      }
+      if (!line.empty()) {
+        out.append(line);
+        out += '\n';
+      }
     }
     pos = end + 1;
   }
@@ -303,7 +318,7 @@ TriangleMesh read_mesh(const std::string& path, MeshFileInfo* info) {
     OpenMesh::IO::Options options;
     if (format == Format::Stl && scan.binary) options += OpenMesh::IO::Options::Binary;
     CapturedOpenMeshConsole console;
-    if (format == Format::Off) data = without_off_comments(data);
+    if (format == Format::Off) data = off_for_openmesh(data);
     std::istringstream in(std::move(data), std::ios::binary);
     bool ok = false;
     try {

@@ -348,6 +348,30 @@ TEST_F(MeshIo, OffFaceWithTooFewVerticesOrAnIndexPastTheVertexCount) {
   expect_message(read_error(word), word, "line 6: face 0: vertex index 'one' is not a non-negative integer");
 }
 
+// Found by fuzz_mesh_off (finding 10): counts on the header's own line ("OFF 0 0") were lost by
+// OpenMesh, which took the next line ("-1 0 0") as the counts and read 2^32 - 1 vertices for ever.
+// Counts beside the keyword are valid OFF and now read; the reproducer is refused by snell's scan
+// (two counts, then data after what they declare), before OpenMesh sees it.
+TEST_F(MeshIo, OffCountsOnTheHeaderLine) {
+  const std::string tetra = write("same_line.off",
+                                  "OFF 4 4 6\n0.1 0.2 0.3\n1.1 0.2 0.3\n0.1 1.2 0.3\n0.1 0.2 1.3\n"
+                                  "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  expect_tetrahedron(snell::read_mesh(tetra), false);
+  using namespace std::string_literals;
+  const std::string reproducer =
+      "OFF 0 0\n-1 0 0\n0 1 0\n0 -1 0\n8 0 1\n0 0 -2\n3 0 2 4\n))))))O\xa6NSt6loc00"
+      "\xff\xff\xff\xff\xfd\xff\xff\xff\xff\xff\xff\xff\xff.stl\xff\xff\xff\xff\xff\xff\xff"
+      "0\n\t\0 1 9*  15 3\n3 3 5 0\n"s;
+  ASSERT_EQ(reproducer.size(), 114u);
+  const std::string fuzz = write("fuzz_hang.off", reproducer);
+  expect_message(read_error(fuzz), fuzz,
+                 "line 1: expected the counts 'vertices faces edges' (three non-negative integers)");
+  const std::string two = write("two_counts.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  expect_message(read_error(two), two, "line 2: expected the counts 'vertices faces edges'");
+  const std::string extra = write("extra.off", "OFF 0 0 0\n-1 0 0\n");
+  expect_message(read_error(extra), extra, "line 2: data after the 0 vertices and 0 faces the header declares");
+}
+
 // Found by fuzz_mesh_ply: OpenMesh read a version that is not a number and hung.
 TEST_F(MeshIo, PlyVersionOtherThanOneZero) {
   const std::string ply = write("bad_version.ply",

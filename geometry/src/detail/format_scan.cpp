@@ -533,9 +533,11 @@ ScanResult scan_off(std::string_view data) {
   }
   std::vector<std::string_view> counts(tok.begin() + 1, tok.end());
   if (counts.empty() && !next_data_line(counts)) fail("truncated: no vertex and face counts");
-  std::uint64_t nv = 0, nf = 0;
-  if (counts.size() < 2 || !parse_uint(counts[0], nv) || !parse_uint(counts[1], nf)) {
-    fail(at_line(lines.number()) + "expected the counts 'vertices faces edges'");
+  // Exactly three: OpenMesh reads three numbers with >>, so a missing edge count would take the
+  // first coordinate's place and an extra number would shift every vertex.
+  std::uint64_t nv = 0, nf = 0, ne = 0;
+  if (counts.size() != 3 || !parse_uint(counts[0], nv) || !parse_uint(counts[1], nf) || !parse_uint(counts[2], ne)) {
+    fail(at_line(lines.number()) + "expected the counts 'vertices faces edges' (three non-negative integers)");
   }
   // A vertex line is at least "0 0 0\n" (6 bytes), a face line at least "0\n" (2 bytes).
   const long double needed = 6.0L * nv + 2.0L * nf;
@@ -587,6 +589,11 @@ ScanResult scan_off(std::string_view data) {
              std::to_string(index) + " but there are " + std::to_string(nv) + " vertices");
       }
     }
+  }
+  // Data after the declared faces means the counts are wrong (OpenMesh would ignore it).
+  if (next_data_line(tok)) {
+    fail(at_line(lines.number()) + "data after the " + std::to_string(nv) + " vertices and " +
+         std::to_string(nf) + " faces the header declares");
   }
   return r;
 }
