@@ -129,7 +129,8 @@ if(TARGET snell::viz)
               "-DEXPECT_FILES=${atlas_files}"
               "-DEXPECT_FILES_WITH_DISPLAY=${atlas_out}/atlas/refraction_throughput_error.png;${atlas_out}/atlas/refraction_near_critical.png"
               -P ${PROJECT_SOURCE_DIR}/tests/apps/run_snell.cmake)
-    set_tests_properties(snell_bench_atlas_quick PROPERTIES TIMEOUT 120 FIXTURES_SETUP atlas_quick)
+    # 60 s on 2 free cores; 300 s leaves room for a loaded machine (it timed out at 120 s under load 8).
+    set_tests_properties(snell_bench_atlas_quick PROPERTIES TIMEOUT 300 FIXTURES_SETUP atlas_quick)
     # The written table, read back: the certified rows of every class within the bound.
     add_test(NAME snell_bench_atlas_table
       COMMAND ${CMAKE_COMMAND} -DCSV=${atlas_out}/atlas/refraction_kernels.csv
