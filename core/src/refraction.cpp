@@ -17,9 +17,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace snell {
 
@@ -69,6 +71,12 @@ Interaction<double> to_interaction(const kernel::Result& r, double n1, double n2
   return out;
 }
 
+// Bitwise &, no branches: the batch staging loop tests every lane.
+bool kernel_in_range(const Vec3d& d, const Vec3d& n, double n1, double n2) {
+  return kernel::in_range(d.x, d.y, d.z) & kernel::in_range(n.x, n.y, n.z) &
+         kernel::in_range(n1, n2, n2);
+}
+
 template <unsigned W>
 kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) {
   return kernel::kernel<W>(d.x, d.y, d.z, n.x, n.y, n.z, n1, n2);
@@ -79,8 +87,7 @@ kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) 
 // the kernel's range are scaled by powers of two first: exact, and the answer is unchanged.
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 bool fast_path(Vec3d d, Vec3d n, double n1, double n2, unsigned want, kernel::Result& r) {
-  if (!(kernel::in_range(d.x, d.y, d.z) && kernel::in_range(n.x, n.y, n.z) &&
-        kernel::in_range(n1, n2, n2))) {
+  if (!kernel_in_range(d, n, n1, n2)) {
     const double sd = kernel::unit_scale(d.x, d.y, d.z), sn = kernel::unit_scale(n.x, n.y, n.z);
     const double si = kernel::unit_scale(n1, n2, n2);
     if (sd == 0 || sn == 0 || si == 0) return false;
@@ -110,6 +117,30 @@ inline bool valid_inputs(const Vec3d& d, const Vec3d& n, double n1, double n2) {
 }
 
 namespace {
+// Whether every query is valid (valid_inputs for each), on the bits of its eight doubles: an
+// exponent of all ones is an infinity or a NaN, a vector whose magnitude bits are all zero is
+// ±0, an index with the sign bit set or all magnitude bits zero is not positive. Integer
+// operations on the words as they lie in memory (GCC's may_alias), so that the loop vectorises.
+using Word = std::uint64_t __attribute__((may_alias));
+[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+bool all_valid(const RefractionQuery* queries, std::size_t count) {
+  static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) &&
+                std::is_standard_layout_v<RefractionQuery>);
+  constexpr std::uint64_t kExp = 0x7ff0000000000000, kAbs = 0x7fffffffffffffff;
+  const Word* w = reinterpret_cast<const Word*>(queries);
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < count; ++i, w += 8) {
+    std::uint64_t b = 0;
+    for (int k = 0; k < 8; ++k) b |= ((w[k] & kExp) == kExp) ? 1 : 0;
+    b |= (((w[0] | w[1] | w[2]) & kAbs) == 0) ? 1 : 0;  // d = 0
+    b |= (((w[3] | w[4] | w[5]) & kAbs) == 0) ? 1 : 0;  // n = 0
+    b |= (w[6] | w[7]) >> 63;                             // a negative index
+    b |= (((w[6] & kAbs) == 0) | ((w[7] & kAbs) == 0)) ? 1 : 0;  // a zero index
+    bad |= b;
+  }
+  return bad == 0;
+}
+
 // The common case is one cheap test; the messages are built only when it fails.
 void validate(const Vec3d& d, const Vec3d& n, double n1, double n2, const char* fn) {
   if (valid_inputs(d, n, n1, n2)) [[likely]] return;
@@ -132,34 +163,92 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
 }
 
 // Tier 1 for a block of rays: the queries are staged as structure-of-arrays so that the kernel
-// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes the kernel declines are
+// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes a plain-double filter
+// finds certainly TIR are finished without it. Lanes the kernel declines for range (a vector
+// outside [2^-60, 2^60]) are rescaled by powers of two as fast_path() does (exact: T and cos θt
+// do not change) and run again, together, through the same loop. Lanes still declined are
 // marked in `certified` for the caller to finish exactly.
 constexpr std::size_t kBlock = 64;
+
+struct Lanes {
+  double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
+      n2[kBlock];
+  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
+};
+
+// The vector loop, inlined into each clone of refract_block.
+[[gnu::always_inline]] inline void kernel_lanes(Lanes& l, std::size_t count) {
+#pragma omp simd
+  for (std::size_t i = 0; i < count; ++i) {
+    const kernel::Result r = kernel::kernel<want_refraction>(l.dx[i], l.dy[i], l.dz[i], l.nx[i],
+                                                             l.ny[i], l.nz[i], l.n1[i], l.n2[i]);
+    l.tx[i] = r.t[0], l.ty[i] = r.t[1], l.tz[i] = r.t[2], l.ct[i] = r.cos_t;
+    l.tir[i] = r.tir ? 1.0 : 0.0, l.ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+  }
+}
 
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
-  double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
-      n2[kBlock];
+  Lanes l;
   for (std::size_t i = 0; i < count; ++i) {
     const RefractionQuery& q = queries[i];
-    dx[i] = q.d.x, dy[i] = q.d.y, dz[i] = q.d.z, nx[i] = q.n.x, ny[i] = q.n.y, nz[i] = q.n.z;
-    n1[i] = q.n1, n2[i] = q.n2;
+    l.dx[i] = q.d.x, l.dy[i] = q.d.y, l.dz[i] = q.d.z, l.nx[i] = q.n.x, l.ny[i] = q.n.y,
+    l.nz[i] = q.n.z, l.n1[i] = q.n1, l.n2[i] = q.n2;
   }
-  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], eta[kBlock], tir[kBlock], ok[kBlock];
+  // Lanes that are certainly TIR (the plain-double filter) are finished here: the kernel would
+  // return the same (TIR, zero direction and cos θt), and so would the exact fallback. The rest
+  // move to the front, in order, for the kernel loop.
+  double sure_tir[kBlock];
 #pragma omp simd
+  for (std::size_t i = 0; i < count; ++i)
+    sure_tir[i] = kernel::certainly_tir(l.dx[i], l.dy[i], l.dz[i], l.nx[i], l.ny[i], l.nz[i],
+                                        l.n1[i], l.n2[i]) ? 1.0 : 0.0;
+  std::size_t lane[kBlock], m = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    const kernel::Result r =
-        kernel::kernel<want_refraction>(dx[i], dy[i], dz[i], nx[i], ny[i], nz[i], n1[i], n2[i]);
-    tx[i] = r.t[0], ty[i] = r.t[1], tz[i] = r.t[2], ct[i] = r.cos_t, eta[i] = n1[i] / n2[i];
-    tir[i] = r.tir ? 1.0 : 0.0, ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+    out[i].eta = queries[i].n1 / queries[i].n2;
+    if (sure_tir[i] != 0) {
+      out[i].crossing = Crossing::total_internal_reflection;
+      out[i].direction = {0.0, 0.0, 0.0};
+      out[i].cos_t = 0.0;
+      certified[i] = true;
+      continue;
+    }
+    l.dx[m] = l.dx[i], l.dy[m] = l.dy[i], l.dz[m] = l.dz[i], l.nx[m] = l.nx[i];
+    l.ny[m] = l.ny[i], l.nz[m] = l.nz[i], l.n1[m] = l.n1[i], l.n2[m] = l.n2[i];
+    lane[m++] = i;
   }
+  kernel_lanes(l, m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = lane[k];
+    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
+    out[i].cos_t = l.ct[k];
+    certified[i] = l.ok[k] != 0;
+  }
+  // The second pass, for declined lanes out of range (none, in the common case).
+  m = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    out[i].crossing = tir[i] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {tx[i], ty[i], tz[i]};
-    out[i].cos_t = ct[i];
-    out[i].eta = eta[i];
-    certified[i] = ok[i] != 0;
+    if (certified[i]) continue;
+    const RefractionQuery& q = queries[i];
+    if (kernel_in_range(q.d, q.n, q.n1, q.n2)) continue;
+    const double sd = kernel::unit_scale(q.d.x, q.d.y, q.d.z);
+    const double sn = kernel::unit_scale(q.n.x, q.n.y, q.n.z);
+    const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
+    if (sd == 0 || sn == 0 || si == 0) continue;  // cannot be brought into range
+    l.dx[m] = q.d.x * sd, l.dy[m] = q.d.y * sd, l.dz[m] = q.d.z * sd;
+    l.nx[m] = q.n.x * sn, l.ny[m] = q.n.y * sn, l.nz[m] = q.n.z * sn;
+    l.n1[m] = q.n1 * si, l.n2[m] = q.n2 * si;
+    lane[m++] = i;
+  }
+  if (m == 0) return;
+  kernel_lanes(l, m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = lane[k];
+    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
+    out[i].cos_t = l.ct[k];
+    certified[i] = l.ok[k] != 0;
   }
 }
 
@@ -198,14 +287,9 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
     throw InvalidInput("refract: " + std::to_string(queries.size()) + " queries but room for " +
                        std::to_string(out.size()) + " results");
   }
-  // One vectorisable pass says whether every query is valid; only if one is not are the queries
+  // One vectorised pass says whether every query is valid; only if one is not are the queries
   // checked one by one, to name the first bad one.
-  bool all_valid = true;
-#pragma omp simd reduction(&& : all_valid)
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const RefractionQuery& q = queries[i];
-    all_valid = all_valid && detail::valid_inputs(q.d, q.n, q.n1, q.n2);
-  }
+  const bool all_valid = detail::all_valid(queries.data(), queries.size());
   for (std::size_t i = 0; !all_valid && i < queries.size(); ++i) {
     const RefractionQuery& q = queries[i];
     try {
@@ -224,8 +308,10 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
         ++counters.fast;
         continue;
       }
-      ++counters.exact;
+      // A declined lane: refract_block ran it exactly as the scalar fast path would (rescaled
+      // when out of range), so the exact fallback follows directly, as in the scalar form.
       const RefractionQuery& q = queries[start + i];
+      ++counters.exact;
       out[start + i] = detail::interact_exact(q.d, q.n, q.n1, q.n2).refraction;
     }
   }
