@@ -372,6 +372,15 @@ TEST_F(MeshIo, OffCountsOnTheHeaderLine) {
   expect_message(read_error(extra), extra, "line 2: data after the 0 vertices and 0 faces the header declares");
 }
 
+// Found by fuzz_mesh_off (finding 11): a vertex count whose byte need, 6 × 6666666666666666663,
+// exceeds 2^64 was cast to an integer for the message (undefined behaviour, caught by UBSan).
+TEST_F(MeshIo, OffCountWhoseByteNeedExceeds2To64) {
+  const std::string off = write("huge_need.off", "OFF\n6666666666666666663 8 04\n3\n1 0 0\n-1 0 0\n0 1 0\n");
+  expect_message(read_error(off), off,
+                 "the header claims 6666666666666666663 vertices and 8 faces, which need at least "
+                 "2^64 (18446744073709551616) bytes, but the file has only 50 bytes");
+}
+
 // Found by fuzz_mesh_ply: OpenMesh read a version that is not a number and hung.
 TEST_F(MeshIo, PlyVersionOtherThanOneZero) {
   const std::string ply = write("bad_version.ply",

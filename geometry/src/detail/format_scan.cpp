@@ -111,6 +111,16 @@ std::vector<std::string_view> split(std::string_view line) {
 
 std::string at_line(std::size_t line) { return "line " + std::to_string(line) + ": "; }
 
+// A byte count computed in long double from a header's claim, as a whole number. Below 2^64 it is
+// exact (long double holds every integer there, so products and sums of the counts that stay below
+// it are not rounded); from 2^64 on, where a cast to an integer type would be undefined (fuzz
+// finding 11), it is said as "2^64" — still a true lower bound, as the messages need.
+std::string byte_count_text(long double bytes) {
+  constexpr long double two_to_64 = 18446744073709551616.0L;
+  if (bytes >= two_to_64) return "2^64 (18446744073709551616)";
+  return std::to_string(static_cast<unsigned long long>(bytes));
+}
+
 Vec3d three_coordinates(const std::vector<std::string_view>& tok, std::size_t first,
                         std::size_t line, const std::string& what) {
   if (tok.size() < first + 3) fail(at_line(line) + what + " needs three coordinates");
@@ -342,7 +352,7 @@ ScanResult scan_ply(std::string_view data) {
     const long double element_needs = static_cast<long double>(e.count) * record;
     if (element_needs > static_cast<long double>(body.size())) {
       fail("the header claims " + std::to_string(e.count) + ' ' + plural(e.name) +
-           ", which needs at least " + std::to_string(static_cast<unsigned long long>(element_needs)) +
+           ", which needs at least " + byte_count_text(element_needs) +
            " bytes, but the file has only " + std::to_string(body.size()) +
            " bytes after its header");
     }
@@ -350,7 +360,7 @@ ScanResult scan_ply(std::string_view data) {
   }
   if (needed > static_cast<long double>(body.size())) {
     fail("truncated: the header's elements need at least " +
-         std::to_string(static_cast<unsigned long long>(needed)) + " bytes, but the file has only " +
+         byte_count_text(needed) + " bytes, but the file has only " +
          std::to_string(body.size()) + " bytes after its header");
   }
 
@@ -543,7 +553,7 @@ ScanResult scan_off(std::string_view data) {
   const long double needed = 6.0L * nv + 2.0L * nf;
   if (needed > static_cast<long double>(data.size())) {
     fail("the header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
-         " faces, which need at least " + std::to_string(static_cast<unsigned long long>(needed)) +
+         " faces, which need at least " + byte_count_text(needed) +
          " bytes, but the file has only " + std::to_string(data.size()) + " bytes");
   }
   if (nv > std::numeric_limits<std::uint32_t>::max()) {
