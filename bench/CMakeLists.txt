@@ -21,6 +21,9 @@ if(TARGET snell::geometry AND TARGET embree AND TARGET TBB::tbb AND TARGET CGAL:
   target_link_libraries(snell_intersect_engines PUBLIC snell::core PRIVATE embree CGAL::CGAL snell_warnings)
   add_executable(intersect_bench intersect_bench.cpp)
   target_link_libraries(intersect_bench PRIVATE snell_intersect_engines snell::geometry TBB::tbb snell_warnings)
+  # bvh_profile: snell's first_hit alone on one mesh, for perf (bvh_profile.cpp).
+  add_executable(bvh_profile bvh_profile.cpp)
+  target_link_libraries(bvh_profile PRIVATE snell_intersect_engines snell::geometry snell_warnings)
 else()
   message(STATUS "intersect_bench skipped: needs snell::geometry, Embree 3 (libembree-dev), TBB and CGAL >= 5.3")
 endif()

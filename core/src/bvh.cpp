@@ -1,6 +1,7 @@
 #include <snell/core/bvh.hpp>
 #include <snell/core/error.hpp>
 
+#include "expansion.hpp"
 #include "intersect_impl.hpp"
 
 #include <tbb/blocked_range.h>
@@ -8,7 +9,12 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -44,7 +50,9 @@ struct Box {
 // Float bounds that certainly contain x: the nearest float, then one float ulp outward. Always
 // stepping (rather than comparing the float with x first) costs a ulp of slack but no branch, and
 // does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3 has been seen to
-// drop that rounding when vectorising.
+// drop that rounding when vectorising. The step (at least half a float ulp of x beyond the nearest
+// float) also covers the rounding of x itself when x is a double difference (u |x|, 2^29 times
+// smaller): round_down(fl(v - c)) <= v - c exactly.
 float round_down(double x) {
   return std::nextafter(static_cast<float>(x), -std::numeric_limits<float>::infinity());
 }
@@ -106,10 +114,7 @@ struct Builder {
     const Box& bounds = all.faces;
     const Box& cbounds = all.centroids;
     NodeT& node = nodes[index];
-    for (std::size_t k = 0; k < 3; ++k) {
-      node.lo[k] = round_down(bounds.lo[k]);
-      node.hi[k] = round_up(bounds.hi[k]);
-    }
+    for (std::size_t k = 0; k < 3; ++k) node.lo[k] = bounds.lo[k], node.hi[k] = bounds.hi[k];
     const std::uint32_t count = end - begin;
     auto make_leaf = [&] { node.first = begin, node.count = count; };
     if (count <= 2 || depth >= kMaxDepth) return make_leaf();
@@ -184,6 +189,57 @@ struct Builder {
   }
 };
 
+// A node of the binary tree the builder makes, collapsed into the 4-wide tree afterwards.
+struct BinaryNode {
+  double lo[3], hi[3];
+  std::uint32_t first;  ///< leaf: index into order; interior: index of the left child
+  std::uint32_t count;  ///< leaf: number of faces (> 0); interior: 0 (right child = first + 1)
+};
+
+double half_area(const BinaryNode& n) {
+  const double x = n.hi[0] - n.lo[0], y = n.hi[1] - n.lo[1], z = n.hi[2] - n.lo[2];
+  return x * y + y * z + z * x;
+}
+
+// Collapses the binary subtree at b into 4-wide nodes appended to out (Wald et al. 2008): the
+// node's children are b's two, then the interior child of largest area is replaced by its own two
+// children while there are fewer than four. Returns the index of the node made.
+template <class NodeT>
+std::uint32_t collapse(const std::vector<BinaryNode>& bin, std::uint32_t b, const Vec3d& anchor,
+                       std::vector<NodeT>& out) {
+  std::array<std::uint32_t, 4> slot{bin[b].first, bin[b].first + 1, 0, 0};
+  std::size_t n = 2;
+  while (n < 4) {
+    std::size_t widest = n;
+    double widest_area = -1;
+    for (std::size_t i = 0; i < n; ++i)
+      if (bin[slot[i]].count == 0 && half_area(bin[slot[i]]) > widest_area)
+        widest = i, widest_area = half_area(bin[slot[i]]);
+    if (widest == n) break;
+    const std::uint32_t c = slot[widest];
+    slot[widest] = bin[c].first, slot[n++] = bin[c].first + 1;
+  }
+  const auto index = static_cast<std::uint32_t>(out.size());
+  out.emplace_back();
+  for (std::size_t i = 0; i < 4; ++i) {
+    NodeT& node = out[index];
+    node.first[i] = 0, node.count[i] = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      node.box[0][k][i] = i < n ? round_down(bin[slot[i]].lo[k] - anchor[k]) : std::numeric_limits<float>::infinity();
+      node.box[1][k][i] = i < n ? round_up(bin[slot[i]].hi[k] - anchor[k]) : -std::numeric_limits<float>::infinity();
+    }
+    if (i >= n) continue;
+    const BinaryNode& c = bin[slot[i]];
+    if (c.count > 0) {
+      node.first[i] = c.first, node.count[i] = c.count;
+    } else {
+      const std::uint32_t child = collapse(bin, slot[i], anchor, out);  // out may have grown: index again
+      out[index].first[i] = child;
+    }
+  }
+  return index;
+}
+
 }  // namespace
 
 Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) {
@@ -200,32 +256,62 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   order_.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) order_[f] = static_cast<std::uint32_t>(f);
   if (nf == 0) return;
-  nodes_.resize(2 * nf + 1);
+  std::vector<BinaryNode> bin(2 * nf + 1);
   Builder builder{boxes, centroids, order_, options};
-  builder.build(nodes_, 0, 0, static_cast<std::uint32_t>(nf), 0);
-  nodes_.resize(builder.next_node.load());
+  builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0);
+  bin.resize(builder.next_node.load());
+  // The anchor: the box's centre, in double (any value would be correct; near the centre keeps the
+  // float boxes tight however far the mesh is from the origin: a float box at 10^6 would be
+  // rounded by 0.06, more than an icosphere 6's triangles).
+  for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * bin[0].lo[k] + 0.5 * bin[0].hi[k];
+  if (bin[0].count > 0) {  // the whole mesh in one leaf: a root with one slot
+    Node root;
+    for (std::size_t i = 0; i < 4; ++i) {
+      root.first[i] = 0, root.count[i] = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        root.box[0][k][i] = i == 0 ? round_down(bin[0].lo[k] - anchor_[k]) : std::numeric_limits<float>::infinity();
+        root.box[1][k][i] = i == 0 ? round_up(bin[0].hi[k] - anchor_[k]) : -std::numeric_limits<float>::infinity();
+      }
+    }
+    root.first[0] = bin[0].first, root.count[0] = bin[0].count;
+    nodes_.push_back(root);
+  } else {
+    nodes_.reserve(bin.size() / 3 + 1);
+    collapse(bin, 0, anchor_, nodes_);
+  }
   nodes_.shrink_to_fit();
 }
 
 std::string Bvh::check_bounds() const {
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& n = nodes_[i];
-    if (i == 1) continue;  // unused: children come in pairs from index 2
-    auto inside = [&](const Vec3d& p) {
-      for (std::size_t k = 0; k < 3; ++k)
-        if (!(n.lo[k] <= p[k] && p[k] <= n.hi[k])) return false;
-      return true;
-    };
-    if (n.count > 0) {
-      for (std::uint32_t j = n.first; j < n.first + n.count; ++j)
-        for (std::uint32_t v : mesh_.faces[order_[j]])
-          if (!inside(mesh_.vertices[v]))
-            return "node " + std::to_string(i) + " does not contain vertex " + std::to_string(v);
-    } else {
-      for (std::uint32_t c : {n.first, n.first + 1})
-        for (std::size_t k = 0; k < 3; ++k)
-          if (nodes_[c].lo[k] < n.lo[k] || nodes_[c].hi[k] > n.hi[k])
-            return "node " + std::to_string(i) + " does not contain child " + std::to_string(c);
+    for (std::size_t s = 0; s < 4; ++s) {
+      if (n.box[0][0][s] > n.box[1][0][s]) continue;  // empty slot
+      const std::string where = "node " + std::to_string(i) + " slot " + std::to_string(s);
+      // anchor_ + lo <= p <= anchor_ + hi, exactly: the sign of p - anchor_ - lo (hi) by expansions.
+      auto inside = [&](const Vec3d& p) {
+        for (std::size_t k = 0; k < 3; ++k) {
+          detail::Expansion<4> below = detail::Expansion<4>::difference(p[k], anchor_[k]);
+          detail::Expansion<4> above = below;
+          below.add(-static_cast<double>(n.box[0][k][s]));
+          above.add(-static_cast<double>(n.box[1][k][s]));
+          if (below.sign() < 0 || above.sign() > 0) return false;
+        }
+        return true;
+      };
+      if (n.count[s] > 0) {
+        for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j)
+          for (std::uint32_t v : mesh_.faces[order_[j]])
+            if (!inside(mesh_.vertices[v])) return where + " does not contain vertex " + std::to_string(v);
+      } else {
+        const Node& c = nodes_[n.first[s]];
+        for (std::size_t cs = 0; cs < 4; ++cs) {
+          if (c.box[0][0][cs] > c.box[1][0][cs]) continue;
+          for (std::size_t k = 0; k < 3; ++k)
+            if (c.box[0][k][cs] < n.box[0][k][s] || c.box[1][k][cs] > n.box[1][k][s])
+              return where + " does not contain its child " + std::to_string(n.first[s]);
+        }
+      }
     }
   }
   return {};
@@ -237,68 +323,140 @@ std::size_t Bvh::memory_bytes() const {
          mesh_.faces.capacity() * sizeof(TriangleMesh::Face);
 }
 
+namespace {
+
+// The ray as the box tests use it: the reciprocal direction, which end of a slab (0 = lo,
+// 1 = hi) it enters by, and its origin relative to the anchor, as two bounds: o_near and o_far
+// are fl(o - anchor) moved by 2u |fl(o - anchor)| one way and the other, so that they bracket the
+// exact o - anchor (its rounding is at most u of it; the move, itself rounded, at least 2u − u²).
+// The entry distance of a slab is (near end − x) / d for x in that bracket, smallest at
+// x = o_near (the upper bound for d > 0, the lower for d < 0); the exit, largest at x = o_far.
+struct SlabRay {
+  double o_near[3], o_far[3], inv[3];
+  int near[3];
+  double t_min;
+};
+
+SlabRay slab_ray(const Ray& ray, const Vec3d& anchor) {
+  SlabRay r;
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.inv[i] = 1 / ray.direction[i];  // ±inf for a zero component
+    r.near[i] = r.inv[i] < 0 ? 1 : 0;
+    const double oc = ray.origin[i] - anchor[i], slack = 2 * u * std::fabs(oc);
+    const double up = oc + slack, down = oc - slack;
+    // A zero direction component (+0: inv = +inf, enters by lo; -0: inv = -inf, by hi) pairs
+    // like a positive (negative) one, which keeps the pairing above.
+    r.o_near[i] = r.near[i] ? down : up;
+    r.o_far[i] = r.near[i] ? up : down;
+  }
+  r.t_min = ray.t_min;
+  return r;
+}
+
+// The slab intervals of the four child boxes of a node against (t_min, t_bound]: writes each
+// box's entry distance and returns a bit per box the ray may meet. With the origin bracketed as
+// above, each slab distance (box − x) · inv carries at most γ3 relative error (difference,
+// reciprocal, product; the float box converts to double exactly), so widening the interval by 2γ3
+// of each end is conservative (Ize 2013). The widening is applied once, to the largest entry and
+// the smallest exit, rather than to every slab: x ↦ x (1 ∓ 2γ3) (by the sign of x) is
+// non-decreasing, also once rounded, so widening the maximum is the maximum of the widened.
+// Widened by scaling, not by subtracting |a|·2γ3: that would turn an infinite a (a zero direction
+// component) into inf − inf = NaN, which keeps every box and made axis-aligned rays visit the
+// whole tree; x·(1 ∓ 2γ3) keeps ±inf and moves finite x by >= 2γ3 − u. A zero direction
+// component gives ±inf (the slab constrains nothing, or excludes everything) or NaN when the
+// bracket's end lies on the slab's plane; max and min are taken so that a NaN leaves the interval
+// unchanged (SSE2's maxpd/minpd return the second operand when either is NaN), which can only
+// keep a box, never drop one: the traversal stays conservative.
+template <class NodeT>
+[[gnu::always_inline]] inline unsigned box_hits(const NodeT& n, const SlabRay& r, double t_bound,
+                                                double (&t_enter)[4]) {
+  constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
+#if defined(__SSE2__)
+  const __m128d minus_inf = _mm_set1_pd(-std::numeric_limits<double>::infinity());
+  __m128d t0[2] = {minus_inf, minus_inf}, t1[2] = {-minus_inf, -minus_inf};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const __m128d on = _mm_set1_pd(r.o_near[i]), of = _mm_set1_pd(r.o_far[i]);
+    const __m128d inv = _mm_set1_pd(r.inv[i]);
+    const __m128 near = _mm_load_ps(n.box[r.near[i]][i]), far = _mm_load_ps(n.box[1 - r.near[i]][i]);
+    const __m128d a[2] = {_mm_cvtps_pd(near), _mm_cvtps_pd(_mm_movehl_ps(near, near))};
+    const __m128d b[2] = {_mm_cvtps_pd(far), _mm_cvtps_pd(_mm_movehl_ps(far, far))};
+    for (std::size_t h = 0; h < 2; ++h) {
+      t0[h] = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(a[h], on), inv), t0[h]);  // a NaN leaves t0
+      t1[h] = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(b[h], of), inv), t1[h]);
+    }
+  }
+  const __m128d zero = _mm_setzero_pd(), shrink = _mm_set1_pd(kShrink), grow = _mm_set1_pd(kGrow);
+  const __m128d tmin = _mm_set1_pd(r.t_min), tmax = _mm_set1_pd(t_bound);
+  unsigned mask = 0;
+  for (std::size_t h = 0; h < 2; ++h) {
+    const __m128d p0 = _mm_cmpgt_pd(t0[h], zero), p1 = _mm_cmpgt_pd(t1[h], zero);
+    __m128d e = _mm_mul_pd(t0[h], _mm_or_pd(_mm_and_pd(p0, shrink), _mm_andnot_pd(p0, grow)));
+    __m128d x = _mm_mul_pd(t1[h], _mm_or_pd(_mm_and_pd(p1, grow), _mm_andnot_pd(p1, shrink)));
+    e = _mm_max_pd(e, tmin);
+    x = _mm_min_pd(x, tmax);
+    mask |= static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(e, x))) << (2 * h);
+    _mm_storeu_pd(&t_enter[2 * h], e);
+  }
+  return mask;
+#else
+  unsigned mask = 0;
+  for (std::size_t s = 0; s < 4; ++s) {
+    double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double a = (static_cast<double>(n.box[r.near[i]][i][s]) - r.o_near[i]) * r.inv[i];
+      const double b = (static_cast<double>(n.box[1 - r.near[i]][i][s]) - r.o_far[i]) * r.inv[i];
+      t0 = a > t0 ? a : t0;
+      t1 = b < t1 ? b : t1;
+    }
+    t0 *= t0 > 0 ? kShrink : kGrow;
+    t1 *= t1 > 0 ? kGrow : kShrink;
+    t0 = t0 > r.t_min ? t0 : r.t_min;
+    t1 = t1 < t_bound ? t1 : t_bound;
+    t_enter[s] = t0;
+    mask |= static_cast<unsigned>(t0 <= t1) << s;
+  }
+  return mask;
+#endif
+}
+
+}  // namespace
+
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_bound], near to far;
 // visit(face) may lower t_bound (first hit) or return true to stop (any hit).
 template <class Visit>
 void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
   if (nodes_.empty()) return;
-  const Vec3d& o = ray.origin;
-  const Vec3d& d = ray.direction;
-  const Vec3d inv{1 / d.x, 1 / d.y, 1 / d.z};  // ±inf for a zero component
-  const bool neg[3] = {inv.x < 0, inv.y < 0, inv.z < 0};
-  // Entry and exit of the slab interval of node n, or false when the ray misses it. Each t
-  // carries at most γ3 relative error (difference, reciprocal, product), so widening the
-  // interval by 2γ3 of each end is conservative (Ize 2013). A zero direction component gives
-  // ±inf (the slab constrains nothing, or excludes everything) or NaN when the origin lies on
-  // the slab's plane; the comparisons are written so that a NaN leaves the interval unchanged,
-  // which can only keep a box, never drop one: the traversal stays conservative.
-  auto slabs = [&](const Node& n, double& t_enter) {
-    double t0 = ray.t_min, t1 = t_bound;
-    for (std::size_t i = 0; i < 3; ++i) {
-      double a = ((neg[i] ? n.hi[i] : n.lo[i]) - o[i]) * inv[i];
-      double b = ((neg[i] ? n.lo[i] : n.hi[i]) - o[i]) * inv[i];
-      // Widened by scaling, not by subtracting |a|·2γ3: that would turn an infinite a (a zero
-      // direction component) into inf − inf = NaN, which keeps every box and made axis-aligned
-      // rays visit the whole tree. x·(1 ∓ 2γ3) keeps ±inf and moves finite x by >= 2γ3 − u.
-      a *= a > 0 ? 1 - 2 * gamma3 : 1 + 2 * gamma3;
-      b *= b > 0 ? 1 + 2 * gamma3 : 1 - 2 * gamma3;
-      t0 = a > t0 ? a : t0;
-      t1 = b < t1 ? b : t1;
-    }
-    t_enter = t0;
-    return t0 <= t1;
-  };
-  // Each stack entry keeps the entry distance its box test found, so a node popped after
-  // t_bound shrank is dropped without testing its box again.
+  const SlabRay r = slab_ray(ray, anchor_);
+  // Each stack entry keeps the entry distance its box test found, so an entry popped after
+  // t_bound shrank is dropped without testing its box again. Children are pushed far to near.
   struct Entry {
-    std::uint32_t node;
+    std::uint32_t first, count;  // as in Node: a leaf's faces, or (count 0) a node
     double t_enter;
   };
-  std::array<Entry, 2 * kMaxDepth + 4> stack;
+  std::array<Entry, 3 * kMaxDepth + 8> stack;
   std::size_t top = 0;
-  double t_enter = 0;
-  if (!slabs(nodes_[0], t_enter)) return;
-  stack[top++] = {0, t_enter};
+  stack[top++] = {0, 0, ray.t_min};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.t_enter > t_bound) continue;  // t_bound shrank since it was pushed
-    const Node& n = nodes_[e.node];
-    if (n.count > 0) {
-      for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
+    if (e.count > 0) {
+      for (std::uint32_t i = e.first; i < e.first + e.count; ++i)
         if (visit(order_[i])) return;
       continue;
     }
-    double ta = 0, tb = 0;
-    const bool ha = slabs(nodes_[n.first], ta), hb = slabs(nodes_[n.first + 1], tb);
-    if (ha && hb) {
-      const bool a_first = ta <= tb;
-      stack[top++] = a_first ? Entry{n.first + 1, tb} : Entry{n.first, ta};  // the farther waits
-      stack[top++] = a_first ? Entry{n.first, ta} : Entry{n.first + 1, tb};
-    } else if (ha) {
-      stack[top++] = {n.first, ta};
-    } else if (hb) {
-      stack[top++] = {n.first + 1, tb};
+    const Node& n = nodes_[e.first];
+    double t[4];
+    unsigned mask = box_hits(n, r, t_bound, t);
+    Entry hit[4];
+    std::size_t m = 0;
+    for (; mask != 0; mask &= mask - 1) {  // insertion sort by t_enter, farthest first
+      const auto s = static_cast<std::size_t>(std::countr_zero(mask));
+      const Entry x{n.first[s], n.count[s], t[s]};
+      std::size_t j = m++;
+      for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
+      hit[j] = x;
     }
+    for (std::size_t j = 0; j < m; ++j) stack[top++] = hit[j];
   }
 }
 

@@ -54,17 +54,22 @@ class Bvh {
   std::size_t memory_bytes() const;
 
  private:
-  struct Node {
-    float lo[3], hi[3];
-    std::uint32_t first;  ///< leaf: index into order_; interior: index of the left child
-    std::uint32_t count;  ///< leaf: number of faces (> 0); interior: 0 (right child = first + 1)
+  // A node of the 4-wide tree: the boxes of up to four children as a structure of arrays, so
+  // that SIMD tests them together. Coordinates are floats relative to anchor_, rounded outward:
+  // anchor_ + box contains the child's faces exactly. An empty slot has lo = +inf, hi = -inf,
+  // which every ray misses.
+  struct alignas(64) Node {
+    float box[2][3][4];       ///< [lo, hi][axis][child], minus anchor_
+    std::uint32_t first[4];   ///< leaf: index into order_; interior: index of the child node
+    std::uint32_t count[4];   ///< leaf: number of faces (> 0); interior or empty slot: 0
   };
-  static_assert(sizeof(Node) == 32);
+  static_assert(sizeof(Node) == 128);
 
   template <class Visit>
   void traverse(const Ray& ray, double& t_bound, Visit&& visit) const;
 
   TriangleMesh mesh_;
+  Vec3d anchor_{0, 0, 0};  ///< the centre of the mesh's box, rounded: the origin of the node boxes
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> order_;
 };

@@ -1,0 +1,48 @@
+// bvh_profile — snell's Bvh alone, for perf and quick iteration (intersect_bench runs every engine
+// and the robustness sets; this runs one query loop and nothing else).
+//
+//   bvh_profile [K] [RAYS] [REPEAT] [OFFSET]
+//
+// Builds icosphere(K) (default 7) translated by (OFFSET, OFFSET, OFFSET) (default 0), traces RAYS
+// (default 10^6) of intersect_bench's incoherent set (a), moved by the same offset, with first_hit
+// on one thread REPEAT times (default 3), and prints the build time, bytes per triangle, Mrays/s of
+// each pass, hits, and the exactness counters per ray.
+#include "ray_sets.hpp"
+
+#include <snell/core/bvh.hpp>
+#include <snell/core/exactness.hpp>
+#include <snell/geometry/icosphere.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+int main(int argc, char** argv) {
+  using Clock = std::chrono::steady_clock;
+  const int k = argc > 1 ? std::atoi(argv[1]) : 7;
+  const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1'000'000;
+  const int repeat = argc > 3 ? std::atoi(argv[3]) : 3;
+  const double s = argc > 4 ? std::atof(argv[4]) : 0.0;
+  snell::TriangleMesh mesh = snell::icosphere(k);
+  for (snell::Vec3d& v : mesh.vertices) v = v + snell::Vec3d{s, s, s};
+  const auto t0 = Clock::now();
+  const snell::Bvh bvh(mesh);
+  const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::printf("icosphere %d (%zu faces), offset %g: build %.1f ms, %zu nodes, %.1f bytes/triangle\n", k,
+              mesh.faces.size(), s, build_ms, bvh.node_count(),
+              static_cast<double>(bvh.memory_bytes()) / static_cast<double>(mesh.faces.size()));
+  std::vector<snell::bench::Ray> rays = snell::bench::incoherent_rays(n);
+  for (auto& r : rays) r.o = r.o + snell::Vec3d{s, s, s};
+  for (int pass = 0; pass < repeat; ++pass) {
+    snell::exactness_counters() = {};
+    std::size_t hits = 0;
+    const auto t1 = Clock::now();
+    for (const auto& r : rays) hits += bvh.first_hit({r.o, r.d}).has_value();
+    const double sec = std::chrono::duration<double>(Clock::now() - t1).count();
+    const auto& c = snell::exactness_counters();
+    std::printf("pass %d: %.3f Mrays/s, %zu hits, per ray: %.4f predicate_exact, %.5f symbolic_ties\n",
+                pass, static_cast<double>(n) / sec * 1e-6, hits,
+                static_cast<double>(c.predicate_exact) / static_cast<double>(n),
+                static_cast<double>(c.symbolic_ties) / static_cast<double>(n));
+  }
+}
