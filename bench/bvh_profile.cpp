@@ -5,7 +5,7 @@
 //
 // Builds icosphere(K) (default 7) translated by (OFFSET, OFFSET, OFFSET) (default 0), traces RAYS
 // (default 10^6) of intersect_bench's incoherent set (a), moved by the same offset, with first_hit
-// on one thread REPEAT times (default 3), and prints the build time, bytes per triangle, Mrays/s of
+// on one thread REPEAT times (default 3), and prints the best of five build times, bytes per triangle, Mrays/s of
 // each pass, hits, and the exactness counters per ray.
 #include "ray_sets.hpp"
 
@@ -13,6 +13,7 @@
 #include <snell/core/exactness.hpp>
 #include <snell/geometry/icosphere.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -25,9 +26,13 @@ int main(int argc, char** argv) {
   const double s = argc > 4 ? std::atof(argv[4]) : 0.0;
   snell::TriangleMesh mesh = snell::icosphere(k);
   for (snell::Vec3d& v : mesh.vertices) v = v + snell::Vec3d{s, s, s};
-  const auto t0 = Clock::now();
+  double build_ms = 1e300;  // the best of five builds, the machine being shared
+  for (int b = 0; b < 5; ++b) {
+    const auto t0 = Clock::now();
+    const snell::Bvh scratch(mesh);
+    build_ms = std::min(build_ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
   const snell::Bvh bvh(mesh);
-  const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   std::printf("icosphere %d (%zu faces), offset %g: build %.1f ms, %zu nodes, %.1f bytes/triangle\n", k,
               mesh.faces.size(), s, build_ms, bvh.node_count(),
               static_cast<double>(bvh.memory_bytes()) / static_cast<double>(mesh.faces.size()));

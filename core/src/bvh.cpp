@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -75,30 +76,44 @@ void check_ray(const Ray& ray, const char* fn) {
   throw InvalidInput(std::string("Bvh::") + fn + ": ray " + msg.str());
 }
 
+struct Prim {
+  Box box;
+  std::uint32_t face;
+  double centroid(std::size_t axis) const { return (box.lo[axis] + box.hi[axis]) * 0.5; }
+  Vec3d centroid() const { return (box.lo + box.hi) * 0.5; }
+};
+
 struct Builder {
-  const std::vector<Box>& boxes;
-  const std::vector<Vec3d>& centroids;
-  std::vector<std::uint32_t>& order;
+  // The faces being sorted into the tree, each with its box: partitioned in place, so that the
+  // binning and partition passes read them in sequence (through an index array, the random
+  // accesses to boxes and centroids took most of the build).
+  std::vector<Prim>& prims;
   const BvhOptions& options;
   std::atomic<std::uint32_t> next_node{2};  // children in pairs from 2: a pair shares a cache line
 
+  // The bounds of a range's faces and of their centroids.
+  struct Bounds {
+    Box faces, centroids;
+  };
+
+  // Builds the subtree of faces order[begin, end) at nodes[index]. known: the range's bounds when
+  // the parent's bins already gave them (a split at a bin boundary), else null.
   template <class NodeT>
-  void build(std::vector<NodeT>& nodes, std::uint32_t index, std::uint32_t begin,
-             std::uint32_t end, int depth) {
-    // The bounds of the faces and of their centroids; in parallel near the root, where the
-    // ranges are long and the recursion has not yet spread over the threads.
-    struct Bounds {
-      Box faces, centroids;
-    };
+  void build(NodeT* nodes, std::uint32_t index, std::uint32_t begin, std::uint32_t end, int depth,
+             const Bounds* known) {
+    // Else computed here; in parallel near the root, where the ranges are long and the recursion
+    // has not yet spread over the threads.
     auto accumulate = [&](std::uint32_t b, std::uint32_t e, Bounds acc) {
       for (std::uint32_t i = b; i < e; ++i) {
-        acc.faces.grow(boxes[order[i]]);
-        acc.centroids.grow(centroids[order[i]]);
+        acc.faces.grow(prims[i].box);
+        acc.centroids.grow(prims[i].centroid());
       }
       return acc;
     };
     Bounds all;
-    if (end - begin > kParallelBoundsThreshold) {
+    if (known) {
+      all = *known;
+    } else if (end - begin > kParallelBoundsThreshold) {
       all = tbb::parallel_reduce(
           tbb::blocked_range<std::uint32_t>(begin, end, kParallelBoundsThreshold / 4), Bounds{},
           [&](const tbb::blocked_range<std::uint32_t>& r, Bounds acc) {
@@ -123,18 +138,21 @@ struct Builder {
     const Vec3d extent = cbounds.hi - cbounds.lo;
     const std::size_t axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
     std::uint32_t mid = begin;
+    Bounds split_bounds[2];  // of the two sides of a split at a bin boundary
+    bool split_by_bins = false;
     if (extent[axis] > 0) {
-      std::array<Box, kBins> bin_box;
+      std::array<Box, kBins> bin_box, bin_cbox;
       std::array<std::uint32_t, kBins> bin_count{};
       const double scale = kBins / extent[axis];
-      auto bin_of = [&](std::uint32_t f) {
-        const int b = static_cast<int>((centroids[f][axis] - cbounds.lo[axis]) * scale);
+      auto bin_of = [&](const Prim& p) {
+        const int b = static_cast<int>((p.centroid(axis) - cbounds.lo[axis]) * scale);
         return std::clamp(b, 0, kBins - 1);
       };
       for (std::uint32_t i = begin; i < end; ++i) {
-        const int b = bin_of(order[i]);
+        const int b = bin_of(prims[i]);
         ++bin_count[b];
-        bin_box[b].grow(boxes[order[i]]);
+        bin_box[b].grow(prims[i].box);
+        bin_cbox[b].grow(prims[i].centroid());
       }
       // Sweep: cost of splitting after bin s = A_left N_left + A_right N_right (traversal cost
       // folded into the leaf comparison below).
@@ -164,23 +182,31 @@ struct Builder {
         if (count <= static_cast<std::uint32_t>(options.max_leaf_size)) return make_leaf();
       }
       if (best_split > 0) {
+        for (int b = 0; b < kBins; ++b) {
+          Bounds& side = b < best_split ? split_bounds[0] : split_bounds[1];
+          side.faces.grow(bin_box[b]), side.centroids.grow(bin_cbox[b]);
+        }
         mid = static_cast<std::uint32_t>(
-            std::partition(order.begin() + begin, order.begin() + end,
-                           [&](std::uint32_t f) { return bin_of(f) < best_split; }) -
-            order.begin());
+            std::partition(prims.begin() + begin, prims.begin() + end,
+                           [&](const Prim& p) { return bin_of(p) < best_split; }) -
+            prims.begin());
+        split_by_bins = true;
       }
     }
     if (mid == begin || mid == end) {  // all centroids in one bin (or coincident): median split
       mid = begin + count / 2;
-      std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                       [&](std::uint32_t a, std::uint32_t b) {
-                         return centroids[a][axis] < centroids[b][axis];
+      split_by_bins = false;
+      std::nth_element(prims.begin() + begin, prims.begin() + mid, prims.begin() + end,
+                       [&](const Prim& a, const Prim& b) {
+                         return a.centroid(axis) < b.centroid(axis);
                        });
     }
     const std::uint32_t left = next_node.fetch_add(2);
     node.first = left, node.count = 0;
-    auto build_left = [&] { build(nodes, left, begin, mid, depth + 1); };
-    auto build_right = [&] { build(nodes, left + 1, mid, end, depth + 1); };
+    const Bounds* known_left = split_by_bins ? &split_bounds[0] : nullptr;
+    const Bounds* known_right = split_by_bins ? &split_bounds[1] : nullptr;
+    auto build_left = [&] { build(nodes, left, begin, mid, depth + 1, known_left); };
+    auto build_right = [&] { build(nodes, left + 1, mid, end, depth + 1, known_right); };
     if (count > static_cast<std::uint32_t>(options.parallel_threshold)) {
       tbb::parallel_invoke(build_left, build_right);
     } else {
@@ -205,7 +231,7 @@ double half_area(const BinaryNode& n) {
 // node's children are b's two, then the interior child of largest area is replaced by its own two
 // children while there are fewer than four. Returns the index of the node made.
 template <class NodeT>
-std::uint32_t collapse(const std::vector<BinaryNode>& bin, std::uint32_t b, const Vec3d& anchor,
+std::uint32_t collapse(const BinaryNode* bin, std::uint32_t b, const Vec3d& anchor,
                        std::vector<NodeT>& out) {
   std::array<std::uint32_t, 4> slot{bin[b].first, bin[b].first + 1, 0, 0};
   std::size_t n = 2;
@@ -247,19 +273,20 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   const std::size_t nf = mesh_.faces.size();
   if (nf >= std::numeric_limits<std::uint32_t>::max() / 2)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index");
-  std::vector<Box> boxes(nf);
-  std::vector<Vec3d> centroids(nf);
+  std::vector<Prim> prims(nf);
   tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
-    for (std::uint32_t vi : mesh_.faces[f]) boxes[f].grow(mesh_.vertices[vi]);
-    centroids[f] = (boxes[f].lo + boxes[f].hi) * 0.5;
+    for (std::uint32_t vi : mesh_.faces[f]) prims[f].box.grow(mesh_.vertices[vi]);
+    prims[f].face = static_cast<std::uint32_t>(f);
   });
   order_.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) order_[f] = static_cast<std::uint32_t>(f);
   if (nf == 0) return;
-  std::vector<BinaryNode> bin(2 * nf + 1);
-  Builder builder{boxes, centroids, order_, options};
-  builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0);
-  bin.resize(builder.next_node.load());
+  // Not value-initialised: the 2 nf + 1 nodes allowed for are 2.4 times those used, and zeroing
+  // them all was a measurable part of the build.
+  const std::unique_ptr<BinaryNode[]> bin_storage(new BinaryNode[2 * nf + 1]);
+  BinaryNode* const bin = bin_storage.get();
+  Builder builder{prims, options};
+  builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0, nullptr);
+  for (std::size_t i = 0; i < nf; ++i) order_[i] = prims[i].face;
   // The anchor: the box's centre, in double (any value would be correct; near the centre keeps the
   // float boxes tight however far the mesh is from the origin: a float box at 10^6 would be
   // rounded by 0.06, more than an icosphere 6's triangles).
@@ -276,7 +303,7 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     root.first[0] = bin[0].first, root.count[0] = bin[0].count;
     nodes_.push_back(root);
   } else {
-    nodes_.reserve(bin.size() / 3 + 1);
+    nodes_.reserve(builder.next_node.load() / 3 + 1);
     collapse(bin, 0, anchor_, nodes_);
   }
   nodes_.shrink_to_fit();
@@ -456,7 +483,17 @@ void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
       for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
       hit[j] = x;
     }
-    for (std::size_t j = 0; j < m; ++j) stack[top++] = hit[j];
+    // Fetch what the pushed entries will need while the nearest is processed: the traversal is
+    // bound by memory latency (perf: most samples on a node's first load), not by arithmetic.
+    for (std::size_t j = 0; j < m; ++j) {
+      if (hit[j].count > 0) {
+        __builtin_prefetch(&order_[hit[j].first]);
+      } else {
+        __builtin_prefetch(&nodes_[hit[j].first]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[hit[j].first]) + 64);
+      }
+      stack[top++] = hit[j];
+    }
   }
 }
 
