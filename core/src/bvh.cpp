@@ -479,6 +479,9 @@ void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
     for (; mask != 0; mask &= mask - 1) {  // insertion sort by t_enter, farthest first
       const auto s = static_cast<std::size_t>(std::countr_zero(mask));
       const Entry x{n.first[s], n.count[s], t[s]};
+      // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
+      // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
+      if (x.count == 0 && x.first == 0) continue;
       std::size_t j = m++;
       for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
       hit[j] = x;

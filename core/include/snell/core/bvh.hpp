@@ -5,13 +5,18 @@
 //   if (auto hit = bvh.first_hit({origin, direction})) use(hit->face, hit->t);
 //
 // Build: binned surface-area heuristic (16 bins on centroids), subtrees built in parallel with
-// TBB. Boxes are stored in float, rounded outward, so they contain their faces exactly.
-// Traversal: slab tests in double whose interval is widened by 2γ3 (Ize 2013), so a box is never
-// skipped because of rounding: the tree only prunes, and every decision about a face — crossed
-// or not, which crossing is nearer — is the exact one of intersect.hpp. Memory: 32 bytes per
-// node (about 0.85 nodes per face with leaves of up to 4 faces), 4 bytes per face for the face
-// order, plus the mesh itself (12 bytes per face, 24 per vertex): about 55 bytes per face for a
-// closed mesh (measured in intersect_bench).
+// TBB, then the binary tree collapsed into a 4-wide one (each node holds the boxes of up to four
+// children, the largest interior child replaced by its two until there are four). Boxes are
+// stored in float relative to an anchor (the centre of the mesh's box), rounded outward, so they
+// contain their faces exactly and stay tight however far the mesh lies from the origin.
+// Traversal: SSE2 slab tests in double, four boxes per node, the ray's origin bracketed against
+// the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
+// because of rounding: the tree only prunes, and every decision about a face — crossed or not,
+// which crossing is nearer — is the exact one of intersect.hpp. Children are visited near to
+// far, and a box entered beyond the current hit's upper bound (t + t_error) is dropped. Memory:
+// 128 bytes per node (about 0.21 nodes per face), 4 bytes per face for the face order, plus the
+// mesh itself (12 bytes per face, 24 per vertex): about 55 bytes per face for a closed mesh
+// (measured in intersect_bench).
 //
 // Bad input throws snell::InvalidInput: a face index out of range or a non-finite vertex when
 // building (naming the face or vertex), a non-finite or zero direction, a non-finite origin or
