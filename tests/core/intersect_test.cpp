@@ -248,6 +248,55 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
   EXPECT_EQ(bvh.check_bounds(), "");
 }
 
+TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
+  // The box tests' hard cases: the boxes are floats relative to an anchor and the ray's origin is
+  // bracketed against its rounding; a direction with zero components makes a slab all or nothing,
+  // and an origin exactly on a box's plane (a vertex coordinate) gives ±inf or NaN there. At
+  // offsets where o − anchor is rounded, the BVH must still keep every box a face is crossed in.
+  for (const double offset : {0.0, 1e3, 1e6, 3.3e9}) {
+    TriangleMesh big;
+    for (int k = 0; k < 30; ++k) {  // 30 octahedra along a diagonal: 240 faces, many boxes
+      const TriangleMesh o = octahedron(0.375, {offset + k * 0.5, offset + k * 0.25, offset - k * 0.125});
+      const std::uint32_t base = std::uint32_t(big.vertices.size());
+      big.vertices.insert(big.vertices.end(), o.vertices.begin(), o.vertices.end());
+      for (auto f : o.faces) big.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+    }
+    const Bvh bvh(big);
+    ASSERT_EQ(bvh.check_bounds(), "") << offset;
+    std::mt19937_64 rng(17);
+    std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
+    std::size_t crossings = 0;
+    for (int i = 0; i < 4000; ++i) {
+      // Origin: coordinates taken from vertices (on box planes), one axis pushed outside.
+      const Vec3d& a = big.vertices[pick(rng)];
+      const Vec3d& b = big.vertices[pick(rng)];
+      const int axis = i % 3;
+      Vec3d o{a.x, b.y, a.z}, d{0, 0, 0};
+      const double sign = (i / 3) % 2 ? 1.0 : -1.0;
+      o[axis] = offset - sign * 40;
+      d[axis] = sign * (i % 7 == 0 ? 1e-3 : 1.0);
+      if (i % 5 == 0) d[(axis + 1) % 3] = -0.0;  // a negative zero: enters by the box's hi end
+      const Ray ray{o, d};
+      std::optional<Hit> best;
+      std::size_t count = 0;
+      for (std::uint32_t f = 0; f < big.faces.size(); ++f) {
+        const auto h = snell::intersect(ray, big, f);
+        if (!h) continue;
+        ++count;
+        if (!best || snell::nearer(ray, big, *h, *best)) best = h;
+      }
+      crossings += count;
+      const auto got = bvh.first_hit(ray);
+      ASSERT_EQ(bool(got), bool(best)) << offset << " " << ray;
+      if (best) {
+        EXPECT_EQ(got->face, best->face) << offset << " " << ray;
+      }
+      EXPECT_EQ(bvh.all_crossings(ray).size(), count) << offset << " " << ray;
+    }
+    EXPECT_GT(crossings, 1000u) << offset;  // the rays do meet the mesh
+  }
+}
+
 TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {
   auto message = [](auto&& f) -> std::string {
     try { f(); } catch (const snell::InvalidInput& e) { return e.what(); }
