@@ -187,6 +187,18 @@ struct Lanes {
   }
 }
 
+// The kernel's lanes 0 … m − 1 back into the rays they came from (lane[k] is lane k's ray).
+[[gnu::always_inline]] inline void store_lanes(const Lanes& l, const std::size_t* lane, std::size_t m,
+                                              Refraction<double>* out, bool* certified) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t i = lane[k];
+    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
+    out[i].cos_t = l.ct[k];
+    certified[i] = l.ok[k] != 0;
+  }
+}
+
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
@@ -219,13 +231,7 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     lane[m++] = i;
   }
   kernel_lanes(l, m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t i = lane[k];
-    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
-    out[i].cos_t = l.ct[k];
-    certified[i] = l.ok[k] != 0;
-  }
+  store_lanes(l, lane, m, out, certified);
   // The second pass, for declined lanes out of range (none, in the common case).
   m = 0;
   for (std::size_t i = 0; i < count; ++i) {
@@ -243,13 +249,7 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
   }
   if (m == 0) return;
   kernel_lanes(l, m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t i = lane[k];
-    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
-    out[i].cos_t = l.ct[k];
-    certified[i] = l.ok[k] != 0;
-  }
+  store_lanes(l, lane, m, out, certified);
 }
 
 }  // namespace

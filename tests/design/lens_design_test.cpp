@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scaled_cost.hpp"
+
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -331,30 +333,7 @@ TEST(TransverseRayResidual, GradientCheckerAgreesWithJets) {
   }
 }
 
-// One parameter block x = scale·y: evaluates `inner` at x, the Jacobian with respect to y.
-class ScaledCost final : public ceres::CostFunction {
- public:
-  ScaledCost(ceres::CostFunction* inner, std::vector<double> scale)
-      : inner_(inner), scale_(std::move(scale)) {
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(scale_.size()));
-    set_num_residuals(inner_->num_residuals());
-  }
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    std::vector<double> x(scale_.size());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = scale_[i] * parameters[0][i];
-    const double* inner_parameters[] = {x.data()};
-    if (!inner_->Evaluate(inner_parameters, residuals, jacobians)) return false;
-    if (jacobians != nullptr && jacobians[0] != nullptr)
-      for (int r = 0; r < num_residuals(); ++r)
-        for (std::size_t i = 0; i < x.size(); ++i) jacobians[0][r * x.size() + i] *= scale_[i];
-    return true;
-  }
-
- private:
-  std::unique_ptr<ceres::CostFunction> inner_;
-  std::vector<double> scale_;
-};
+using snell::testing::ScaledCost;
 
 // The same check for the new variables: aspheric coefficients (implicit differentiation through
 // one Newton step from intersect_surface's root) and thicknesses (the vertices after the gap

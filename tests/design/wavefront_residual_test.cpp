@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scaled_cost.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -158,31 +160,7 @@ TEST(WavefrontResidual, AgreesWithCoresWavefrontErrorThroughMirrors) {
   std::cout << "mirrors: OPD against wavefront_error: worst |difference| " << worst << " mm per ray\n";
 }
 
-// One parameter block x = scale·y: evaluates `inner` at x, the Jacobian with respect to y (as in
-// lens_design_test.cpp: Ridders' steps are relative to the parameter, so every y is of order 1).
-class ScaledCost final : public ceres::CostFunction {
- public:
-  ScaledCost(ceres::CostFunction* inner, std::vector<double> scale)
-      : inner_(inner), scale_(std::move(scale)) {
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(scale_.size()));
-    set_num_residuals(inner_->num_residuals());
-  }
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    std::vector<double> x(scale_.size());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = scale_[i] * parameters[0][i];
-    const double* inner_parameters[] = {x.data()};
-    if (!inner_->Evaluate(inner_parameters, residuals, jacobians)) return false;
-    if (jacobians != nullptr && jacobians[0] != nullptr)
-      for (int r = 0; r < num_residuals(); ++r)
-        for (std::size_t i = 0; i < x.size(); ++i) jacobians[0][r * x.size() + i] *= scale_[i];
-    return true;
-  }
-
- private:
-  std::unique_ptr<ceres::CostFunction> inner_;
-  std::vector<double> scale_;
-};
+using snell::testing::ScaledCost;
 
 // The Jets of the OPD residuals (c and K of surface 1, c of surface 2, the thickness of surface
 // 1, an aspheric A4 of surface 2) against Ridders' differences, off axis (3°) with the stop behind

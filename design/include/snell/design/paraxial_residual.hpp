@@ -34,38 +34,42 @@
 
 namespace snell {
 
+/// The y–nu trace of the ray y = 1, u = 0 from n_object through the surfaces (the same operations
+/// as ParaxialFigures'): its height on the last surface, its slope and the (signed) index after it.
+template <class S>
+struct ParaxialRayAtLastSurface {
+  S y, u;
+  double n;
+};
+template <class S>
+ParaxialRayAtLastSurface<S> trace_axial_paraxial_ray(const std::vector<ConicSurface<S>>& surfaces, double n_object) {
+  S y(1), u(0);
+  double n = n_object;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const ConicSurface<S>& s = surfaces[i];
+    const double n2 = signed_index_after(s, n);
+    const S nu = S(n) * u - y * s.curvature * S(n2 - n);
+    u = nu / S(n2);
+    n = n2;
+    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
+  }
+  return {y, u, n};
+}
+
 /// The power φ = −n′u′ (1/mm) of the surfaces for the ray y = 1, u = 0, n_object before surface 1
 /// (EFL = 1/φ, as ParaxialFigures::efl; φ = 0 is afocal).
 template <class S>
 S paraxial_power(const std::vector<ConicSurface<S>>& surfaces, double n_object) {
-  S y(1), u(0);
-  double n = n_object;
-  for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const ConicSurface<S>& s = surfaces[i];
-    const double n2 = signed_index_after(s, n);
-    const S nu = S(n) * u - y * s.curvature * S(n2 - n);
-    u = nu / S(n2);
-    n = n2;
-    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
-  }
-  return -(S(n) * u);
+  const ParaxialRayAtLastSurface<S> r = trace_axial_paraxial_ray(surfaces, n_object);
+  return -(S(r.n) * r.u);
 }
 
 /// The back focal length −y′/u′ (mm): the last vertex to the paraxial focus, for the ray y = 1,
-/// u = 0 (ParaxialFigures::bfl, the same operations); infinite (±inf or NaN) when afocal, u′ = 0.
+/// u = 0 (ParaxialFigures::bfl); infinite (±inf or NaN) when afocal, u′ = 0.
 template <class S>
 S paraxial_bfl(const std::vector<ConicSurface<S>>& surfaces, double n_object) {
-  S y(1), u(0);
-  double n = n_object;
-  for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const ConicSurface<S>& s = surfaces[i];
-    const double n2 = signed_index_after(s, n);
-    const S nu = S(n) * u - y * s.curvature * S(n2 - n);
-    u = nu / S(n2);
-    n = n2;
-    if (i + 1 < surfaces.size()) y = y + s.thickness * u;
-  }
-  return -y / u;
+  const ParaxialRayAtLastSurface<S> r = trace_axial_paraxial_ray(surfaces, n_object);
+  return -r.y / r.u;
 }
 
 /// Seidel's S_I (mm) for the marginal ray of height h at surface 1 from an object at infinity.
