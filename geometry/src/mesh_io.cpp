@@ -22,6 +22,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -120,36 +121,67 @@ class CapturedOpenMeshConsole {
   bool had_cout_[3] = {false, false, false};
 };
 
-// OFF allows '#' comments and blank lines anywhere, and the counts on the header's own line
-// ("OFF 8 6 0"). OpenMesh 9's OFF reader does neither: it reads no vertex at all after a comment,
-// and it takes the counts from the line after the keyword, so counts beside it are lost and the
-// next line's numbers become the counts (a vertex line "-1 0 0" read as 2^32 - 1 vertices made it
-// loop for ever: fuzz finding 10). It is therefore given the file without comments and blank
-// lines, with the keyword alone on the first line. Nothing else changes.
+// OFF allows '#' comments and blank lines anywhere, the counts on the header's own line
+// ("OFF 8 6 0") and a colour after a face's indices. OpenMesh 9's OFF reader handles none of them
+// safely: it reads no vertex at all after a comment; it takes the counts from the line after the
+// keyword, so counts beside it are lost and the next line's numbers become the counts (a vertex
+// line "-1 0 0" read as 2^32 - 1 vertices made it loop for ever: fuzz finding 10); and words after
+// a face's indices can become the next face's vertex count ("3 0 1 0 -1 0 …": a count of 2^32 - 1,
+// a vector grown to 1.5 GiB: fuzz finding 12). It is therefore given the file as scan_off has
+// checked it: no comments or blank lines, the keyword alone on the first line, the counts on the
+// next, the vertex lines as they are and each face line cut after its indices (snell keeps no
+// face colour).
 std::string off_for_openmesh(const std::string& data) {
   std::string out;
   out.reserve(data.size() + 1);
-  std::size_t pos = 0;
+  auto words = [](std::string_view line) {
+    std::vector<std::string_view> w;
+    std::size_t i = 0;
+    while ((i = line.find_first_not_of(" \t\r", i)) != std::string_view::npos) {
+      const std::size_t j = std::min(line.find_first_of(" \t\r", i), line.size());
+      w.push_back(line.substr(i, j - i));
+      i = j;
+    }
+    return w;
+  };
+  std::uint64_t data_line = 0, vertices = 0, faces = 0;
+  auto emit = [&](const std::vector<std::string_view>& w, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k > 0) out += ' ';
+      out.append(w[k]);
+    }
+    out += '\n';
+  };
+  // Data line 0 is the counts, then the vertices, then the faces (scan_off has checked the counts
+  // and that every face line starts with a count and that many indices).
+  auto emit_data = [&](const std::vector<std::string_view>& w) {
+    if (data_line == 0) {
+      vertices = std::strtoull(std::string(w[0]).c_str(), nullptr, 10);
+      faces = w.size() > 1 ? std::strtoull(std::string(w[1]).c_str(), nullptr, 10) : 0;
+      emit(w, w.size());
+    } else if (data_line > vertices && data_line <= vertices + faces) {
+      const std::uint64_t corners = std::strtoull(std::string(w[0]).c_str(), nullptr, 10);
+      emit(w, static_cast<std::size_t>(std::min<std::uint64_t>(w.size(), corners + 1)));
+    } else {
+      emit(w, w.size());
+    }
+    ++data_line;
+  };
   bool header = true;
+  std::size_t pos = 0;
   while (pos < data.size()) {
     const std::size_t end = std::min(data.find('\n', pos), data.size());
     std::string_view line(data.data() + pos, end - pos);
-    line = line.substr(0, line.find('#'));
-    if (const std::size_t first = line.find_first_not_of(" \t\r"); first != std::string_view::npos) {
-      if (header) {  // the keyword (scan_off has checked it), then whatever follows it, if anything
-        const std::size_t keyword_end = std::min(line.find_first_of(" \t\r", first), line.size());
-        out.append(line.substr(first, keyword_end - first));
-        out += '\n';
-        line.remove_prefix(keyword_end);
-        header = false;
-        if (line.find_first_not_of(" \t\r") == std::string_view::npos) line = {};
-      }
-      if (!line.empty()) {
-        out.append(line);
-        out += '\n';
-      }
-    }
+    std::vector<std::string_view> w = words(line.substr(0, line.find('#')));
     pos = end + 1;
+    if (w.empty()) continue;
+    if (header) {  // the keyword alone, then what follows it as the first data line
+      emit(w, 1);
+      header = false;
+      w.erase(w.begin());
+      if (w.empty()) continue;
+    }
+    emit_data(w);
   }
   return out;
 }

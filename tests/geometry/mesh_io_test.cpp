@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -370,6 +372,25 @@ TEST_F(MeshIo, OffCountsOnTheHeaderLine) {
   expect_message(read_error(two), two, "line 2: expected the counts 'vertices faces edges'");
   const std::string extra = write("extra.off", "OFF 0 0 0\n-1 0 0\n");
   expect_message(read_error(extra), extra, "line 2: data after the 0 vertices and 0 faces the header declares");
+}
+
+// Found by fuzz_mesh_off (finding 12): words after a face's indices ("3 0 1 0 -1 0 …") became
+// OpenMesh's next vertex count (2^32 - 1), and its reader grew a vector to 1.5 GiB. Face lines are
+// now cut after their indices before OpenMesh reads them; the face (0, 1, 0) is then degenerate,
+// which read_mesh reads and check_mesh reports. A face colour after the indices is still allowed.
+TEST_F(MeshIo, OffWordsAfterAFacesIndices) {
+  using namespace std::string_literals;
+  const std::string reproducer =
+      "OFF\n# tetrahedron\n4 4 6\n0.1 0.2 0.3\n1.1 0.2 0.3\n0.1 1.2 0.3\n0.1 0.2 1.3\n3 0 2 1\n"
+      "3 0 1 0 -1 0\t\0z\0O3\n3 0 3 2\n3 1 2 3\n"s;
+  ASSERT_EQ(reproducer.size(), 115u);
+  const snell::TriangleMesh m = snell::read_mesh(write("fuzz_oom2.off", reproducer));
+  ASSERT_EQ(m.faces.size(), 4u);
+  EXPECT_EQ(m.faces[1], (std::array<std::uint32_t, 3>{0, 1, 0}));
+  const std::string coloured = write("coloured.off",
+                                     "OFF\n4 4 6\n0.1 0.2 0.3\n1.1 0.2 0.3\n0.1 1.2 0.3\n0.1 0.2 1.3\n"
+                                     "3 0 2 1 255 0 0\n3 0 1 3 0.5 0.5 0.5 1\n3 0 3 2\n3 1 2 3 -1 7\n");
+  expect_tetrahedron(snell::read_mesh(coloured), false);
 }
 
 // Found by fuzz_mesh_off (finding 11): a vertex count whose byte need, 6 × 6666666666666666663,
