@@ -20,7 +20,7 @@ snell_add_library(core
   PUBLIC_DEPS Threads::Threads
   PRIVATE_DEPS gmpxx gmp mpfr TBB::tbb)
 
-# The refraction kernel (src/refraction_kernel.hpp) is double-double arithmetic: its error-free
+# The refraction kernel (src/refraction_kernel.hpp) is pair (double + correction) arithmetic: its error-free
 # transformations need every operation rounded as written, so no contraction into FMAs (also
 # what makes its target clones bit-identical); its square roots take non-negative arguments
 # only, so errno handling would only stop them from vectorising (-fopenmp-simd honours the batch

@@ -1,7 +1,7 @@
 // The certified refraction kernel for double: validation, the two tiers, the batch entry point.
 //
-// Tier 1 (refraction_kernel.hpp): the cancellation-free closed form in double-double arithmetic
-// with a rigorous error bound; certifies all but the hardest inputs.
+// Tier 1 (refraction_kernel.hpp): the cancellation-free closed form in pair (double + correction)
+// arithmetic with a rigorous error bound; certifies all but the hardest inputs.
 // Tier 2 (exact_refraction.cpp): GMP rationals and MPFR, for what tier 1 declines.
 //
 // Budgets: a direction or cosine component lies in [-1, 1], where rounding to nearest double
@@ -17,11 +17,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
+#include <new>
 #include <ostream>
 #include <sstream>
 #include <string>
-#include <type_traits>
 
 namespace snell {
 
@@ -71,14 +70,17 @@ Interaction<double> to_interaction(const kernel::Result& r, double n1, double n2
   return out;
 }
 
-// Bitwise &, no branches: the batch staging loop tests every lane.
+// Bitwise &, no branches.
 bool kernel_in_range(const Vec3d& d, const Vec3d& n, double n1, double n2) {
-  return kernel::in_range(d.x, d.y, d.z) & kernel::in_range(n.x, n.y, n.z) &
-         kernel::in_range(n1, n2, n2);
+  return kernel::in_range(d.x, d.y, d.z, n.x, n.y, n.z, n1, n2);
 }
 
+// Inlined into each target clone of fast_path below, so that it is compiled for that clone's
+// x86-64 level: as a function of its own it was compiled once, for the baseline, and every pair
+// product called glibc's fma through the PLT (perf: a fifth of the scalar path's time in
+// __fma_fma3, the rest in a kernel that could not be scheduled around the calls).
 template <unsigned W>
-kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) {
+[[gnu::always_inline]] inline kernel::Result run_kernel(const Vec3d& d, const Vec3d& n, double n1, double n2) {
   return kernel::kernel<W>(d.x, d.y, d.z, n.x, n.y, n.z, n1, n2);
 }
 
@@ -117,30 +119,6 @@ inline bool valid_inputs(const Vec3d& d, const Vec3d& n, double n1, double n2) {
 }
 
 namespace {
-// Whether every query is valid (valid_inputs for each), on the bits of its eight doubles: an
-// exponent of all ones is an infinity or a NaN, a vector whose magnitude bits are all zero is
-// ±0, an index with the sign bit set or all magnitude bits zero is not positive. Integer
-// operations on the words as they lie in memory (GCC's may_alias), so that the loop vectorises.
-using Word = std::uint64_t __attribute__((may_alias));
-[[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
-bool all_valid(const RefractionQuery* queries, std::size_t count) {
-  static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) &&
-                std::is_standard_layout_v<RefractionQuery>);
-  constexpr std::uint64_t kExp = 0x7ff0000000000000, kAbs = 0x7fffffffffffffff;
-  const Word* w = reinterpret_cast<const Word*>(queries);
-  std::uint64_t bad = 0;
-  for (std::size_t i = 0; i < count; ++i, w += 8) {
-    std::uint64_t b = 0;
-    for (int k = 0; k < 8; ++k) b |= ((w[k] & kExp) == kExp) ? 1 : 0;
-    b |= (((w[0] | w[1] | w[2]) & kAbs) == 0) ? 1 : 0;  // d = 0
-    b |= (((w[3] | w[4] | w[5]) & kAbs) == 0) ? 1 : 0;  // n = 0
-    b |= (w[6] | w[7]) >> 63;                             // a negative index
-    b |= (((w[6] & kAbs) == 0) | ((w[7] & kAbs) == 0)) ? 1 : 0;  // a zero index
-    bad |= b;
-  }
-  return bad == 0;
-}
-
 // The common case is one cheap test; the messages are built only when it fails.
 void validate(const Vec3d& d, const Vec3d& n, double n1, double n2, const char* fn) {
   if (valid_inputs(d, n, n1, n2)) [[likely]] return;
@@ -162,28 +140,31 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
   return interact_exact(d, n, n1, n2);
 }
 
-// Tier 1 for a block of rays: the queries are staged as structure-of-arrays so that the kernel
-// loop vectorises (each lane is the scalar kernel, bit for bit). Lanes a plain-double filter
-// finds certainly TIR are finished without it. Lanes the kernel declines for range (a vector
-// outside [2^-60, 2^60]) are rescaled by powers of two as fast_path() does (exact: T and cos θt
-// do not change) and run again, together, through the same loop. Lanes still declined are
-// marked in `certified` for the caller to finish exactly.
-constexpr std::size_t kBlock = 64;
+// Tier 1 for a block of rays: the kernel loop vectorises over the rays (each lane is the scalar
+// kernel, bit for bit), reading them in place. Lanes a plain-double filter finds certainly TIR
+// are finished without it. Lanes the kernel declines for range (see
+// kernel::in_range) are rescaled by powers of two as fast_path() does (exact: T and cos θt
+// do not change) and run again, together, through the same loop. Lanes still declined — among
+// them every invalid query: the filter and the kernel certify none — are marked in `certified`
+// for the caller to validate and finish exactly.
+constexpr std::size_t kBlock = 256;
 
-struct Lanes {
-  double dx[kBlock], dy[kBlock], dz[kBlock], nx[kBlock], ny[kBlock], nz[kBlock], n1[kBlock],
-      n2[kBlock];
+struct Lanes {  // the kernel's answers, lane by lane
   double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
 };
 
-// The vector loop, inlined into each clone of refract_block.
-[[gnu::always_inline]] inline void kernel_lanes(Lanes& l, std::size_t count) {
+// The vector loop, inlined into each clone of refract_block: lane k is the query q[index[k]],
+// read in place (gathered): staging the inputs as structure-of-arrays first cost more than the
+// gathers do (perf: a fifth of the batch in the staging loop).
+[[gnu::always_inline]] inline void kernel_lanes(const RefractionQuery* q, const std::size_t* index,
+                                               std::size_t m, Lanes& l) {
 #pragma omp simd
-  for (std::size_t i = 0; i < count; ++i) {
-    const kernel::Result r = kernel::kernel<want_refraction>(l.dx[i], l.dy[i], l.dz[i], l.nx[i],
-                                                             l.ny[i], l.nz[i], l.n1[i], l.n2[i]);
-    l.tx[i] = r.t[0], l.ty[i] = r.t[1], l.tz[i] = r.t[2], l.ct[i] = r.cos_t;
-    l.tir[i] = r.tir ? 1.0 : 0.0, l.ok[i] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+  for (std::size_t k = 0; k < m; ++k) {
+    const RefractionQuery& x = q[index[k]];
+    const kernel::Result r =
+        kernel::kernel<want_refraction>(x.d.x, x.d.y, x.d.z, x.n.x, x.n.y, x.n.z, x.n1, x.n2);
+    l.tx[k] = r.t[0], l.ty[k] = r.t[1], l.tz[k] = r.t[2], l.ct[k] = r.cos_t;
+    l.tir[k] = r.tir ? 1.0 : 0.0, l.ok[k] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
   }
 }
 
@@ -202,54 +183,73 @@ struct Lanes {
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
-  Lanes l;
+  // The filter, and η, vectorised straight from the queries. A ray certainly TIR gets the TIR
+  // answer (TIR, zero direction and cos θt: what the kernel and the exact fallback would return
+  // for it); the others, listed in order without a branch, go through the kernel loop.
+  double sure_tir[kBlock], eta[kBlock];
+#pragma omp simd
   for (std::size_t i = 0; i < count; ++i) {
     const RefractionQuery& q = queries[i];
-    l.dx[i] = q.d.x, l.dy[i] = q.d.y, l.dz[i] = q.d.z, l.nx[i] = q.n.x, l.ny[i] = q.n.y,
-    l.nz[i] = q.n.z, l.n1[i] = q.n1, l.n2[i] = q.n2;
+    sure_tir[i] = kernel::certainly_tir(q.d.x, q.d.y, q.d.z, q.n.x, q.n.y, q.n.z, q.n1, q.n2)
+                      ? 1.0 : 0.0;
+    eta[i] = q.n1 / q.n2;
   }
-  // Lanes that are certainly TIR (the plain-double filter) are finished here: the kernel would
-  // return the same (TIR, zero direction and cos θt), and so would the exact fallback. The rest
-  // move to the front, in order, for the kernel loop.
-  double sure_tir[kBlock];
-#pragma omp simd
-  for (std::size_t i = 0; i < count; ++i)
-    sure_tir[i] = kernel::certainly_tir(l.dx[i], l.dy[i], l.dz[i], l.nx[i], l.ny[i], l.nz[i],
-                                        l.n1[i], l.n2[i]) ? 1.0 : 0.0;
-  std::size_t lane[kBlock], m = 0;
+  Lanes l;
+  std::size_t lane[kBlock], m = 0;  // lane k is ray lane[k]: the rays not certainly TIR, in order
   for (std::size_t i = 0; i < count; ++i) {
-    out[i].eta = queries[i].n1 / queries[i].n2;
-    if (sure_tir[i] != 0) {
-      out[i].crossing = Crossing::total_internal_reflection;
-      out[i].direction = {0.0, 0.0, 0.0};
-      out[i].cos_t = 0.0;
-      certified[i] = true;
-      continue;
-    }
-    l.dx[m] = l.dx[i], l.dy[m] = l.dy[i], l.dz[m] = l.dz[i], l.nx[m] = l.nx[i];
-    l.ny[m] = l.ny[i], l.nz[m] = l.nz[i], l.n1[m] = l.n1[i], l.n2[m] = l.n2[i];
-    lane[m++] = i;
+    lane[m] = i;
+    m += sure_tir[i] == 0 ? 1 : 0;
   }
-  kernel_lanes(l, m);
-  store_lanes(l, lane, m, out, certified);
-  // The second pass, for declined lanes out of range (none, in the common case).
+  kernel_lanes(queries, lane, m, l);
+  // Every ray's answer, written once, in order: the next kernel lane's, or for a certainly-TIR
+  // ray the TIR answer (selected, not branched on: a third of random rays are TIR). j stays a
+  // lane the kernel wrote, so that nothing uninitialised is read even where it is not used.
+  if (m == 0) {
+    for (std::size_t i = 0; i < count; ++i) {
+      out[i] = {Crossing::total_internal_reflection, {0.0, 0.0, 0.0}, 0.0, eta[i]};
+      certified[i] = true;
+    }
+  } else {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool sure = sure_tir[i] != 0;
+      const std::size_t j = std::min(k, m - 1);
+      out[i].crossing = sure || l.tir[j] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+      out[i].direction = {sure ? 0.0 : l.tx[j], sure ? 0.0 : l.ty[j], sure ? 0.0 : l.tz[j]};
+      out[i].cos_t = sure ? 0.0 : l.ct[j];
+      out[i].eta = eta[i];
+      certified[i] = sure || l.ok[j] != 0;
+      k += sure ? 0 : 1;
+    }
+  }
+  // The second pass, for declined lanes out of range (none, in the common case): lane k is a
+  // rescaled copy of ray lane[k].
   m = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    if (certified[i]) continue;
     const RefractionQuery& q = queries[i];
-    if (kernel_in_range(q.d, q.n, q.n1, q.n2)) continue;
+    lane[m] = i;
+    m += !certified[i] && !kernel_in_range(q.d, q.n, q.n1, q.n2) ? 1 : 0;
+  }
+  if (m == 0) return;
+  union Copies {  // not initialised: only the copies made below are read
+    RefractionQuery q[kBlock];
+    Copies() {}
+  } scaled;
+  std::size_t same[kBlock];
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const RefractionQuery& q = queries[lane[k]];
     const double sd = kernel::unit_scale(q.d.x, q.d.y, q.d.z);
     const double sn = kernel::unit_scale(q.n.x, q.n.y, q.n.z);
     const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
     if (sd == 0 || sn == 0 || si == 0) continue;  // cannot be brought into range
-    l.dx[m] = q.d.x * sd, l.dy[m] = q.d.y * sd, l.dz[m] = q.d.z * sd;
-    l.nx[m] = q.n.x * sn, l.ny[m] = q.n.y * sn, l.nz[m] = q.n.z * sn;
-    l.n1[m] = q.n1 * si, l.n2[m] = q.n2 * si;
-    lane[m++] = i;
+    new (&scaled.q[kept]) RefractionQuery{q.d * sd, q.n * sn, q.n1 * si, q.n2 * si};
+    same[kept] = kept;
+    lane[kept++] = lane[k];
   }
-  if (m == 0) return;
-  kernel_lanes(l, m);
-  store_lanes(l, lane, m, out, certified);
+  if (kept == 0) return;
+  kernel_lanes(scaled.q, same, kept, l);
+  store_lanes(l, lane, kept, out, certified);
 }
 
 }  // namespace
@@ -287,33 +287,30 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
     throw InvalidInput("refract: " + std::to_string(queries.size()) + " queries but room for " +
                        std::to_string(out.size()) + " results");
   }
-  // One vectorised pass says whether every query is valid; only if one is not are the queries
-  // checked one by one, to name the first bad one.
-  const bool all_valid = detail::all_valid(queries.data(), queries.size());
-  for (std::size_t i = 0; !all_valid && i < queries.size(); ++i) {
-    const RefractionQuery& q = queries[i];
-    try {
-      detail::validate(q.d, q.n, q.n1, q.n2, "refract");
-    } catch (const InvalidInput& e) {
-      throw InvalidInput("query " + std::to_string(i) + ": " + e.what());
-    }
-  }
+  // No validation pass: the fast path certifies no invalid query (NaN, infinities, zero vectors
+  // and non-positive indices are all outside its range), so only declined queries are validated,
+  // in order, before they go to the exact fallback.
   ExactnessCounters& counters = exactness_counters();
   bool certified[detail::kBlock];
   for (std::size_t start = 0; start < queries.size(); start += detail::kBlock) {
     const std::size_t count = std::min(detail::kBlock, queries.size() - start);
     detail::refract_block(queries.data() + start, count, out.data() + start, certified);
+    std::size_t declined = 0;
     for (std::size_t i = 0; i < count; ++i) {
-      if (certified[i]) {
-        ++counters.fast;
-        continue;
-      }
+      if (certified[i]) continue;
       // A declined lane: refract_block ran it exactly as the scalar fast path would (rescaled
       // when out of range), so the exact fallback follows directly, as in the scalar form.
       const RefractionQuery& q = queries[start + i];
-      ++counters.exact;
+      try {
+        detail::validate(q.d, q.n, q.n1, q.n2, "refract");
+      } catch (const InvalidInput& e) {
+        throw InvalidInput("query " + std::to_string(start + i) + ": " + e.what());
+      }
+      ++declined;
       out[start + i] = detail::interact_exact(q.d, q.n, q.n1, q.n2).refraction;
     }
+    counters.fast += count - declined;
+    counters.exact += declined;
   }
 }
 

@@ -229,6 +229,45 @@ TEST(RefractionSpecial, LengthsFrom1e150To1e_150NeitherOverflowNorUnderflow) {
   }
 }
 
+TEST(RefractionSpecial, SmallComponentsBesideLargeOnesTakeTheFastPathUnlessScalingWouldRoundThem) {
+  // The fast path's range is per vector (|x| + |y| + |z| in [2^-59, 2^60]): a component far
+  // smaller than the others, even subnormal, stays on it. Scaling a vector into that range must be
+  // exact, so when scaling down would round a subnormal component the exact path answers instead.
+  // Either way the answer is within 2^-53 of the exact one, and the exact one is within 2^-600 of
+  // the same ray without the small component, whose answer is itself within 2^-53: hence 2 x 2^-53.
+  const Vec3d n{0.1, 0.05, 1.0};
+  const Vec3d d_plain{0.3, 0.0, -0.9};
+  const auto plain = snell::refract(d_plain, n, 1.0, 1.5);
+  struct Case {
+    Vec3d d;
+    bool fast;
+  };
+  const Case cases[] = {
+      {{0.3, 1e-300, -0.9}, true},
+      {{0.3, 4.9e-324, -0.9}, true},                               // subnormal
+      {{0.3 * 0x1p100, 4.9e-324, -0.9 * 0x1p100}, false},          // scaling down rounds it
+      {{0.3 * 0x1p-100, 0x1p-1000, -0.9 * 0x1p-100}, true},        // scaling up is exact
+  };
+  for (const Case& c : cases) {
+    const auto before = snell::exactness_counters();
+    const auto r = snell::refract(c.d, n, 1.0, 1.5);
+    const auto after = snell::exactness_counters();
+    EXPECT_EQ(after.exact - before.exact, c.fast ? 0u : 1u) << c.d;
+    ASSERT_TRUE(r.refracted()) << c.d;
+    EXPECT_LE(std::fabs(r.direction.x - plain.direction.x), 2 * kDirectionTolerance) << c.d;
+    EXPECT_LE(std::fabs(r.direction.z - plain.direction.z), 2 * kDirectionTolerance) << c.d;
+    EXPECT_LE(std::fabs(r.direction.y - plain.direction.y), 2 * kDirectionTolerance) << c.d;
+    // The batch form takes the same path and returns the same bits.
+    const std::vector<snell::RefractionQuery> queries(3, {c.d, n, 1.0, 1.5});
+    std::vector<snell::Refraction<double>> out(queries.size());
+    snell::refract(queries, out);
+    for (const auto& o : out) {
+      EXPECT_EQ(o.direction, r.direction) << c.d;
+      EXPECT_EQ(o.cos_t, r.cos_t) << c.d;
+    }
+  }
+}
+
 // ---- properties over many random rays ----------------------------------------------------------
 
 struct RandomCase {
@@ -430,32 +469,32 @@ TEST(RefractionBatch, BitIdenticalToTheScalarFormOnTheOracleAndRandomRays) {
   }
 }
 
-TEST(RefractionBatch, BadQueryThrowsNamingItsIndexBeforeWritingAnything) {
-  std::vector<snell::RefractionQuery> queries(100, {{0, 0, -1}, {0, 0, 1}, 1.0, 1.5});
-  queries[37].n2 = -2;
+TEST(RefractionBatch, BadQueryThrowsNamingTheFirstBadIndex) {
+  std::vector<snell::RefractionQuery> queries(200, {{0, 0, -1}, {0, 0, 1}, 1.0, 1.5});
+  queries[137].n1 = std::numeric_limits<double>::quiet_NaN();
+  queries[37].n2 = -2;  // the first bad one, though a later one is bad too
   std::vector<snell::Refraction<double>> out(queries.size());
   EXPECT_TRUE(message_of([&] { snell::refract(queries, out); }).find("query 37: refract: n2 = -2") !=
               std::string::npos);
-  EXPECT_EQ(out[0].direction, (Vec3d{0, 0, 0}));  // untouched
   std::vector<snell::Refraction<double>> small(3);
   EXPECT_THROW(snell::refract(queries, small), snell::InvalidInput);
 }
 
 TEST(RefractionBatch, EveryKindOfBadQueryIsFoundWhereverItIs) {
-  // The batch form's validity pass works on the bits of the doubles; it must agree with the
-  // scalar validation for each field and each kind of bad value.
+  // The batch form validates only what its fast path declines; the fast path must decline every
+  // kind of bad value in every field, and the message must be the scalar validation's.
   auto has = [](const std::string& msg, const char* what) { return msg.find(what) != std::string::npos; };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const snell::RefractionQuery good{{0.6, 0, -0.8}, {0, 0, 1}, 1.0, 1.5};
   for (std::size_t field = 0; field < 8; ++field)
     for (double bad : {nan, -nan, inf, -inf}) {
-      std::vector<snell::RefractionQuery> queries(70, good);
-      snell::RefractionQuery& q = queries[65];
+      std::vector<snell::RefractionQuery> queries(300, good);  // the batch works in blocks of 256
+      snell::RefractionQuery& q = queries[265];
       double* const fields[8] = {&q.d.x, &q.d.y, &q.d.z, &q.n.x, &q.n.y, &q.n.z, &q.n1, &q.n2};
       *fields[field] = bad;
       std::vector<snell::Refraction<double>> out(queries.size());
-      EXPECT_TRUE(has(message_of([&] { snell::refract(queries, out); }), "query 65: refract:"))
+      EXPECT_TRUE(has(message_of([&] { snell::refract(queries, out); }), "query 265: refract:"))
           << field << ' ' << bad;
     }
   for (int which = 0; which < 6; ++which) {

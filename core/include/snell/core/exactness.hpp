@@ -4,7 +4,7 @@
 // Every discrete decision snell takes (refract or total internal reflection, which side of a
 // surface a ray is on) is *certified*: it is the decision the exact real-number formula takes for
 // the given double inputs. The pattern is always the same:
-//   1. a fast path evaluates the formula in floating point (double, or double-double where the
+//   1. a fast path evaluates the formula in floating point (double, or pairs of doubles where the
 //      result must be accurate to the last bit) together with a rigorous bound on its rounding
 //      error, written next to each operation (pbrt-style);
 //   2. if the bound cannot certify the sign (or, for continuous results, the requested accuracy),

@@ -18,9 +18,9 @@
 //  - T, cos θt and the reflected direction: every component within 2^-53 of the exact value for
 //    the given inputs, at any incidence including one ulp from the critical angle;
 //  - Rs, Rp, R and the transmittance 1 - R: within 4 ulps.
-// A fast path in double-double arithmetic with a rigorous error bound handles all but the hardest
-// inputs; exact arithmetic (GMP, MPFR) takes over when its bound cannot certify the result. Vector lengths from 1e-150 to 1e150 neither overflow nor
-// underflow.
+// A fast path in pair arithmetic (about 100 bits) with a rigorous error bound handles all but the
+// hardest inputs; exact arithmetic (GMP, MPFR) takes over when its bound cannot certify the
+// result. Vector lengths from 1e-150 to 1e150 neither overflow nor underflow.
 //
 // For other scalars (ceres::Jet) the same cancellation-free algebra is evaluated in S, and the
 // decision is taken on the values by the same exact predicate, so derivatives flow through T,
@@ -189,7 +189,8 @@ struct RefractionQuery {
 
 /// Batch refraction: out[i] = refract(q.d, q.n, q.n1, q.n2) for each query, bit for bit, several
 /// times faster per ray (the certified fast path vectorises across rays). out must have the size
-/// of queries. A bad query throws snell::InvalidInput naming its index, before anything is written.
+/// of queries. A bad query throws snell::InvalidInput naming its index (the first bad one); out is
+/// then partly written.
 void refract(std::span<const RefractionQuery> queries, std::span<Refraction<double>> out);
 
 }  // namespace snell
