@@ -20,31 +20,36 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace snell {
 namespace {
 
 constexpr double u = 0x1p-53;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double gamma3 = 3 * u / (1 - 3 * u);
 constexpr int kBins = 16;
 constexpr int kMaxDepth = 96;  // beyond this a node becomes a leaf, however many faces it holds
 constexpr std::uint32_t kParallelBoundsThreshold = 1u << 16;
 
+// A box during the build: float coordinates relative to the anchor, each rounded outward from
+// the exact vertex − anchor (round_down, round_up below), so that anchor + box contains its faces
+// exactly; the 4-wide nodes' boxes are these floats unchanged. Empty: lo = +inf, hi = -inf.
 struct Box {
-  Vec3d lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-           std::numeric_limits<double>::infinity()};
-  Vec3d hi = -lo;
-  void grow(const Vec3d& p) {
+  static constexpr float kInf = std::numeric_limits<float>::infinity();
+  float lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  void grow(const float (&p)[3]) {
     for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
   }
   void grow(const Box& b) {  // componentwise, so that an empty b (lo = +inf, hi = -inf) is a no-op
     for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], b.lo[i]), hi[i] = std::max(hi[i], b.hi[i]);
   }
-  double half_area() const {
-    const Vec3d e = hi - lo;
-    return e.x < 0 ? 0.0 : e.x * e.y + e.y * e.z + e.z * e.x;
+  double half_area() const {  // in double: the SAH compares sums of these
+    const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
+    return x < 0 ? 0.0 : x * y + y * z + z * x;
   }
 };
 
@@ -53,15 +58,21 @@ struct Box {
 // does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3 has been seen to
 // drop that rounding when vectorising. The step (at least half a float ulp of x beyond the nearest
 // float) also covers the rounding of x itself when x is a double difference (u |x|, 2^29 times
-// smaller): round_down(fl(v - c)) <= v - c exactly.
-float round_down(double x) {
-  return std::nextafter(static_cast<float>(x), -std::numeric_limits<float>::infinity());
+// smaller): round_down(fl(v - c)) <= v - c exactly. The step is taken on the float's bits (the
+// next float toward -inf or +inf; from ±0 the smallest subnormal; ±inf, for an x beyond FLT_MAX,
+// steps to ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into
+// libm, had about a quarter of the collapse's perf samples.
+float step_down(float f) {
+  if (f == 0) return -std::numeric_limits<float>::denorm_min();
+  if (f == -std::numeric_limits<float>::infinity()) return f;
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>(f > 0 ? bits - 1 : bits + 1);  // +inf - 1 bit = FLT_MAX
 }
-float round_up(double x) {
-  return std::nextafter(static_cast<float>(x), std::numeric_limits<float>::infinity());
-}
+float round_down(double x) { return step_down(static_cast<float>(x)); }
+float round_up(double x) { return -step_down(static_cast<float>(-x)); }
 
-void check_ray(const Ray& ray, const char* fn) {
+// Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is wrong.
+void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
   const auto finite = [](const Vec3d& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   };
@@ -73,21 +84,27 @@ void check_ray(const Ray& ray, const char* fn) {
   else if (!direction_ok) msg << "direction " << ray.direction << " is not finite";
   else if (!nonzero) msg << "direction is the zero vector";
   else msg << "t_min " << ray.t_min << " > t_max " << ray.t_max;
-  throw InvalidInput(std::string("Bvh::") + fn + ": ray " + msg.str());
+  const std::string which = index >= 0 ? "ray " + std::to_string(index) + ": " : "ray ";
+  throw InvalidInput(std::string("Bvh::") + fn + ": " + which + msg.str());
 }
 
+// A face being sorted into the tree: 28 bytes (float boxes halve the bytes the binning and
+// partition passes stream through, against double ones).
 struct Prim {
   Box box;
   std::uint32_t face;
-  double centroid(std::size_t axis) const { return (box.lo[axis] + box.hi[axis]) * 0.5; }
-  Vec3d centroid() const { return (box.lo + box.hi) * 0.5; }
+  float centroid(std::size_t axis) const { return (box.lo[axis] + box.hi[axis]) * 0.5f; }
+  void centroid(float (&c)[3]) const {
+    for (std::size_t i = 0; i < 3; ++i) c[i] = centroid(i);
+  }
 };
+static_assert(std::is_trivially_destructible_v<Prim>);  // the build never destroys its Prims
 
 struct Builder {
   // The faces being sorted into the tree, each with its box: partitioned in place, so that the
   // binning and partition passes read them in sequence (through an index array, the random
   // accesses to boxes and centroids took most of the build).
-  std::vector<Prim>& prims;
+  Prim* prims;
   const BvhOptions& options;
   std::atomic<std::uint32_t> next_node{2};  // children in pairs from 2: a pair shares a cache line
 
@@ -105,8 +122,10 @@ struct Builder {
     // has not yet spread over the threads.
     auto accumulate = [&](std::uint32_t b, std::uint32_t e, Bounds acc) {
       for (std::uint32_t i = b; i < e; ++i) {
+        float c[3];
+        prims[i].centroid(c);
         acc.faces.grow(prims[i].box);
-        acc.centroids.grow(prims[i].centroid());
+        acc.centroids.grow(c);
       }
       return acc;
     };
@@ -135,7 +154,8 @@ struct Builder {
     if (count <= 2 || depth >= kMaxDepth) return make_leaf();
 
     // The axis of largest centroid extent, binned SAH along it.
-    const Vec3d extent = cbounds.hi - cbounds.lo;
+    const Vec3d extent{double(cbounds.hi[0]) - cbounds.lo[0], double(cbounds.hi[1]) - cbounds.lo[1],
+                       double(cbounds.hi[2]) - cbounds.lo[2]};
     const std::size_t axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
     std::uint32_t mid = begin;
     Bounds split_bounds[2];  // of the two sides of a split at a bin boundary
@@ -145,14 +165,16 @@ struct Builder {
       std::array<std::uint32_t, kBins> bin_count{};
       const double scale = kBins / extent[axis];
       auto bin_of = [&](const Prim& p) {
-        const int b = static_cast<int>((p.centroid(axis) - cbounds.lo[axis]) * scale);
+        const int b = static_cast<int>((double(p.centroid(axis)) - cbounds.lo[axis]) * scale);
         return std::clamp(b, 0, kBins - 1);
       };
       for (std::uint32_t i = begin; i < end; ++i) {
         const int b = bin_of(prims[i]);
+        float c[3];
+        prims[i].centroid(c);
         ++bin_count[b];
         bin_box[b].grow(prims[i].box);
-        bin_cbox[b].grow(prims[i].centroid());
+        bin_cbox[b].grow(c);
       }
       // Sweep: cost of splitting after bin s = A_left N_left + A_right N_right (traversal cost
       // folded into the leaf comparison below).
@@ -174,7 +196,7 @@ struct Builder {
       // Leaf if splitting does not pay. Weights from callgrind instruction counts on
       // intersect_bench's rays: a certified triangle test costs about 1.5 box tests, and a visit
       // tests two child boxes; the box weight is raised to 3 (from 2) because that keeps the tree
-      // at ~0.85 nodes per face, ~55 bytes per face in all, for 4 % more instructions per query.
+      // small (~0.7 binary nodes per face with leaves of up to 6 faces, ~62 bytes per face in all).
       constexpr double kBoxCost = 3, kTriangleCost = 1.5;
       const double leaf_cost = kTriangleCost * bounds.half_area() * count;
       if (best_split < 0 || (count <= static_cast<std::uint32_t>(options.max_leaf_size) &&
@@ -187,16 +209,16 @@ struct Builder {
           side.faces.grow(bin_box[b]), side.centroids.grow(bin_cbox[b]);
         }
         mid = static_cast<std::uint32_t>(
-            std::partition(prims.begin() + begin, prims.begin() + end,
+            std::partition(prims + begin, prims + end,
                            [&](const Prim& p) { return bin_of(p) < best_split; }) -
-            prims.begin());
+            prims);
         split_by_bins = true;
       }
     }
     if (mid == begin || mid == end) {  // all centroids in one bin (or coincident): median split
       mid = begin + count / 2;
       split_by_bins = false;
-      std::nth_element(prims.begin() + begin, prims.begin() + mid, prims.begin() + end,
+      std::nth_element(prims + begin, prims + mid, prims + end,
                        [&](const Prim& a, const Prim& b) {
                          return a.centroid(axis) < b.centroid(axis);
                        });
@@ -217,13 +239,13 @@ struct Builder {
 
 // A node of the binary tree the builder makes, collapsed into the 4-wide tree afterwards.
 struct BinaryNode {
-  double lo[3], hi[3];
+  float lo[3], hi[3];  ///< relative to the anchor, rounded outward (a Box's)
   std::uint32_t first;  ///< leaf: index into order; interior: index of the left child
   std::uint32_t count;  ///< leaf: number of faces (> 0); interior: 0 (right child = first + 1)
 };
 
 double half_area(const BinaryNode& n) {
-  const double x = n.hi[0] - n.lo[0], y = n.hi[1] - n.lo[1], z = n.hi[2] - n.lo[2];
+  const double x = double(n.hi[0]) - n.lo[0], y = double(n.hi[1]) - n.lo[1], z = double(n.hi[2]) - n.lo[2];
   return x * y + y * z + z * x;
 }
 
@@ -231,8 +253,7 @@ double half_area(const BinaryNode& n) {
 // node's children are b's two, then the interior child of largest area is replaced by its own two
 // children while there are fewer than four. Returns the index of the node made.
 template <class NodeT>
-std::uint32_t collapse(const BinaryNode* bin, std::uint32_t b, const Vec3d& anchor,
-                       std::vector<NodeT>& out) {
+std::uint32_t collapse(const BinaryNode* bin, std::uint32_t b, std::vector<NodeT>& out) {
   std::array<std::uint32_t, 4> slot{bin[b].first, bin[b].first + 1, 0, 0};
   std::size_t n = 2;
   while (n < 4) {
@@ -251,15 +272,15 @@ std::uint32_t collapse(const BinaryNode* bin, std::uint32_t b, const Vec3d& anch
     NodeT& node = out[index];
     node.first[i] = 0, node.count[i] = 0;
     for (std::size_t k = 0; k < 3; ++k) {
-      node.box[0][k][i] = i < n ? round_down(bin[slot[i]].lo[k] - anchor[k]) : std::numeric_limits<float>::infinity();
-      node.box[1][k][i] = i < n ? round_up(bin[slot[i]].hi[k] - anchor[k]) : -std::numeric_limits<float>::infinity();
+      node.box[0][k][i] = i < n ? bin[slot[i]].lo[k] : std::numeric_limits<float>::infinity();
+      node.box[1][k][i] = i < n ? bin[slot[i]].hi[k] : -std::numeric_limits<float>::infinity();
     }
     if (i >= n) continue;
     const BinaryNode& c = bin[slot[i]];
     if (c.count > 0) {
       node.first[i] = c.first, node.count[i] = c.count;
     } else {
-      const std::uint32_t child = collapse(bin, slot[i], anchor, out);  // out may have grown: index again
+      const std::uint32_t child = collapse(bin, slot[i], out);  // out may have grown: index again
       out[index].first[i] = child;
     }
   }
@@ -273,38 +294,69 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   const std::size_t nf = mesh_.faces.size();
   if (nf >= std::numeric_limits<std::uint32_t>::max() / 2)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index");
-  std::vector<Prim> prims(nf);
-  tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
-    for (std::uint32_t vi : mesh_.faces[f]) prims[f].box.grow(mesh_.vertices[vi]);
-    prims[f].face = static_cast<std::uint32_t>(f);
-  });
-  order_.resize(nf);
   if (nf == 0) return;
+  // Allocated uninitialised and each face's entry constructed by the parallel loop that fills it:
+  // a vector would construct them all first, on one thread, touching every page serially.
+  struct Release {
+    std::size_t n;
+    void operator()(Prim* p) const { std::allocator<Prim>().deallocate(p, n); }
+  };
+  // The anchor: the centre of the vertices' box, in double (any value would be correct; near the
+  // centre keeps the float boxes tight however far the mesh is from the origin: a float box at
+  // 10^6 would be rounded by 0.06, more than an icosphere 6's triangles).
+  using VertexBox = std::array<double, 6>;  // lo, then -hi: one min for all six
+  const VertexBox vbox = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, mesh_.vertices.size(), 1 << 14),
+      VertexBox{kInfinity, kInfinity, kInfinity, kInfinity, kInfinity, kInfinity},
+      [&](const tbb::blocked_range<std::size_t>& r, VertexBox acc) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const Vec3d& v = mesh_.vertices[i];
+          acc = {std::min(acc[0], v.x), std::min(acc[1], v.y), std::min(acc[2], v.z),
+                 std::min(acc[3], -v.x), std::min(acc[4], -v.y), std::min(acc[5], -v.z)};
+        }
+        return acc;
+      },
+      [](VertexBox a, const VertexBox& b) {
+        for (std::size_t k = 0; k < 6; ++k) a[k] = std::min(a[k], b[k]);
+        return a;
+      });
+  for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * vbox[k] - 0.5 * vbox[k + 3];
+  const std::unique_ptr<Prim[], Release> prim_storage(std::allocator<Prim>().allocate(nf), Release{nf});
+  Prim* const prims = prim_storage.get();
+  tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
+    Prim* p = new (&prims[f]) Prim{};  // Prim is trivially destructible: nothing to destroy
+    for (std::uint32_t vi : mesh_.faces[f]) {
+      const Vec3d& v = mesh_.vertices[vi];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double x = v[k] - anchor_[k];
+        p->box.lo[k] = std::min(p->box.lo[k], round_down(x));
+        p->box.hi[k] = std::max(p->box.hi[k], round_up(x));
+      }
+    }
+    p->face = static_cast<std::uint32_t>(f);
+  });
   // Not value-initialised: the 2 nf + 1 nodes allowed for are 2.4 times those used, and zeroing
   // them all was a measurable part of the build.
   const std::unique_ptr<BinaryNode[]> bin_storage(new BinaryNode[2 * nf + 1]);
   BinaryNode* const bin = bin_storage.get();
   Builder builder{prims, options};
   builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0, nullptr);
-  for (std::size_t i = 0; i < nf; ++i) order_[i] = prims[i].face;
-  // The anchor: the box's centre, in double (any value would be correct; near the centre keeps the
-  // float boxes tight however far the mesh is from the origin: a float box at 10^6 would be
-  // rounded by 0.06, more than an icosphere 6's triangles).
-  for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * bin[0].lo[k] + 0.5 * bin[0].hi[k];
+  leaf_faces_.resize(nf);
+  for (std::size_t i = 0; i < nf; ++i) leaf_faces_[i] = {mesh_.faces[prims[i].face], prims[i].face};
   if (bin[0].count > 0) {  // the whole mesh in one leaf: a root with one slot
     Node root;
     for (std::size_t i = 0; i < 4; ++i) {
       root.first[i] = 0, root.count[i] = 0;
       for (std::size_t k = 0; k < 3; ++k) {
-        root.box[0][k][i] = i == 0 ? round_down(bin[0].lo[k] - anchor_[k]) : std::numeric_limits<float>::infinity();
-        root.box[1][k][i] = i == 0 ? round_up(bin[0].hi[k] - anchor_[k]) : -std::numeric_limits<float>::infinity();
+        root.box[0][k][i] = i == 0 ? bin[0].lo[k] : std::numeric_limits<float>::infinity();
+        root.box[1][k][i] = i == 0 ? bin[0].hi[k] : -std::numeric_limits<float>::infinity();
       }
     }
     root.first[0] = bin[0].first, root.count[0] = bin[0].count;
     nodes_.push_back(root);
   } else {
     nodes_.reserve(builder.next_node.load() / 3 + 1);
-    collapse(bin, 0, anchor_, nodes_);
+    collapse(bin, 0, nodes_);
   }
   nodes_.shrink_to_fit();
 }
@@ -327,9 +379,13 @@ std::string Bvh::check_bounds() const {
         return true;
       };
       if (n.count[s] > 0) {
-        for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j)
-          for (std::uint32_t v : mesh_.faces[order_[j]])
+        for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
+          const LeafFace& lf = leaf_faces_[j];
+          if (lf.face >= mesh_.faces.size() || lf.v != mesh_.faces[lf.face])
+            return where + " holds a copy of face " + std::to_string(lf.face) + " that is not the mesh's";
+          for (std::uint32_t v : lf.v)
             if (!inside(mesh_.vertices[v])) return where + " does not contain vertex " + std::to_string(v);
+        }
       } else {
         const Node& c = nodes_[n.first[s]];
         for (std::size_t cs = 0; cs < 4; ++cs) {
@@ -345,7 +401,7 @@ std::string Bvh::check_bounds() const {
 }
 
 std::size_t Bvh::memory_bytes() const {
-  return nodes_.capacity() * sizeof(Node) + order_.capacity() * sizeof(std::uint32_t) +
+  return nodes_.capacity() * sizeof(Node) + leaf_faces_.capacity() * sizeof(LeafFace) +
          mesh_.vertices.capacity() * sizeof(Vec3d) +
          mesh_.faces.capacity() * sizeof(TriangleMesh::Face);
 }
@@ -448,80 +504,194 @@ template <class NodeT>
 
 }  // namespace
 
+namespace {
+
+// A traversal stack entry: a leaf's faces, or (count 0) a node, with the entry distance its box
+// test found, so that an entry popped after t_bound shrank is dropped without testing its box
+// again.
+struct Entry {
+  std::uint32_t first, count;  // as in Node
+  double t_enter;
+};
+constexpr std::size_t kStackSize = 3 * kMaxDepth + 8;
+
+// Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
+// popped next), each with what it will need fetched: the traversal is bound by memory latency
+// (perf: most samples on the first load of a node or of a leaf's faces), not by arithmetic.
+template <class NodeT, class LeafFaceT>
+[[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
+                                                 const NodeT* nodes, const LeafFaceT* leaf_faces,
+                                                 Entry* stack, std::size_t& top) {
+  double t[4];
+  unsigned mask = box_hits(n, r, t_bound, t);
+  Entry hit[4];
+  std::size_t m = 0;
+  for (; mask != 0; mask &= mask - 1) {  // insertion sort by t_enter, farthest first
+    const auto s = static_cast<std::size_t>(std::countr_zero(mask));
+    const Entry x{n.first[s], n.count[s], t[s]};
+    // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
+    // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
+    if (x.count == 0 && x.first == 0) continue;
+    std::size_t j = m++;
+    for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
+    hit[j] = x;
+  }
+  for (std::size_t j = 0; j < m; ++j) {
+    if (hit[j].count > 0) {  // a leaf's copies of its faces: the first and the last line
+      __builtin_prefetch(&leaf_faces[hit[j].first]);
+      __builtin_prefetch(&leaf_faces[hit[j].first + hit[j].count - 1]);
+    } else {
+      __builtin_prefetch(&nodes[hit[j].first]);
+      __builtin_prefetch(reinterpret_cast<const char*>(&nodes[hit[j].first]) + 64);
+    }
+    stack[top++] = hit[j];
+  }
+}
+
+// The vertex loads of a leaf's faces are each a likely cache miss: issued for all of them (up to
+// 8 faces) before the first test needs one.
+template <class LeafFaceT>
+[[gnu::always_inline]] inline void prefetch_vertices(const LeafFaceT* faces, std::uint32_t count,
+                                                     const Vec3d* vertices) {
+  for (std::uint32_t i = 0; i < std::min<std::uint32_t>(count, 8); ++i)
+    for (std::uint32_t v : faces[i].v) {  // a quarter of the vertices span two lines
+      __builtin_prefetch(&vertices[v]);
+      __builtin_prefetch(reinterpret_cast<const char*>(&vertices[v]) + sizeof(Vec3d) - 1);
+    }
+}
+
+}  // namespace
+
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_bound], near to far;
-// visit(face) may lower t_bound (first hit) or return true to stop (any hit).
+// visit(face) may lower t_bound (all crossings) or return true to stop (any hit). first_hit has
+// its own loop, first_hits below, which interleaves rays; both push and fetch alike.
 template <class Visit>
 void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
   if (nodes_.empty()) return;
   const SlabRay r = slab_ray(ray, anchor_);
-  // Each stack entry keeps the entry distance its box test found, so an entry popped after
-  // t_bound shrank is dropped without testing its box again. Children are pushed far to near.
-  struct Entry {
-    std::uint32_t first, count;  // as in Node: a leaf's faces, or (count 0) a node
-    double t_enter;
-  };
-  std::array<Entry, 3 * kMaxDepth + 8> stack;
+  std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
   stack[top++] = {0, 0, ray.t_min};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.t_enter > t_bound) continue;  // t_bound shrank since it was pushed
     if (e.count > 0) {
+      prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
       for (std::uint32_t i = e.first; i < e.first + e.count; ++i)
-        if (visit(order_[i])) return;
+        if (visit(leaf_faces_[i])) return;
       continue;
     }
-    const Node& n = nodes_[e.first];
-    double t[4];
-    unsigned mask = box_hits(n, r, t_bound, t);
-    Entry hit[4];
-    std::size_t m = 0;
-    for (; mask != 0; mask &= mask - 1) {  // insertion sort by t_enter, farthest first
-      const auto s = static_cast<std::size_t>(std::countr_zero(mask));
-      const Entry x{n.first[s], n.count[s], t[s]};
-      // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
-      // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
-      if (x.count == 0 && x.first == 0) continue;
-      std::size_t j = m++;
-      for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
-      hit[j] = x;
-    }
-    // Fetch what the pushed entries will need while the nearest is processed: the traversal is
-    // bound by memory latency (perf: most samples on a node's first load), not by arithmetic.
-    for (std::size_t j = 0; j < m; ++j) {
-      if (hit[j].count > 0) {
-        __builtin_prefetch(&order_[hit[j].first]);
-      } else {
-        __builtin_prefetch(&nodes_[hit[j].first]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&nodes_[hit[j].first]) + 64);
-      }
-      stack[top++] = hit[j];
-    }
+    push_children(nodes_[e.first], r, t_bound, nodes_.data(), leaf_faces_.data(), stack.data(), top);
   }
 }
 
 std::optional<Hit> Bvh::first_hit(const Ray& ray) const {
   check_ray(ray, "first_hit");
-  std::optional<Hit> best;
-  double t_bound = ray.t_max;
-  traverse(ray, t_bound, [&](std::uint32_t face) {
-    const std::optional<Hit> h = detail::intersect_without_point(ray, mesh_, face);
-    if (h && (!best || nearer(ray, mesh_, *h, *best))) {
-      best = h;
-      t_bound = std::min(ray.t_max, best->t + best->t_error);  // an upper bound on best's t
+  std::optional<Hit> hit;
+  trace_first_hits(std::span<const Ray>(&ray, 1), std::span<std::optional<Hit>>(&hit, 1));
+  return hit;
+}
+
+void Bvh::first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
+  if (hits.size() != rays.size())
+    throw InvalidInput("Bvh::first_hits: " + std::to_string(rays.size()) + " rays but room for " +
+                       std::to_string(hits.size()) + " hits");
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    check_ray(rays[i], "first_hits", static_cast<std::ptrdiff_t>(i));
+  trace_first_hits(rays, hits);
+}
+
+// Up to kLanes rays are traversed together, one step of each in turn: a step pops one node and
+// pushes its children (prefetching them), or reads one leaf's face copies and prefetches their
+// vertices, or tests those faces. Between a ray's prefetch and its use, the other rays' steps
+// run, so one ray's cache misses overlap the others' work instead of stalling the core. Each ray
+// keeps its own stack, bound and best hit; a finished ray's lane takes the next ray. The answers
+// are those of the plain loop: the pruning is the same and the nearest hit is decided exactly.
+void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
+  if (nodes_.empty()) {
+    std::fill(hits.begin(), hits.end(), std::nullopt);
+    return;
+  }
+  constexpr std::size_t kLanes = 8;
+  struct Lane {
+    const Ray* ray;
+    std::optional<Hit>* out;
+    SlabRay slabs;
+    double t_bound;
+    std::optional<Hit> best;
+    const LeafFace* best_face;    // its corners: the mesh's copy is not in cache
+    std::uint32_t leaf_first;     // a leaf whose vertices are being fetched,
+    std::uint32_t leaf_count;     // or 0: none
+    std::size_t top;
+    Entry stack[kStackSize];
+  };
+  const std::size_t n_lanes = std::min(kLanes, rays.size());
+  std::array<Lane, kLanes> lanes;
+  std::size_t next = 0;
+  const auto start = [&](Lane& l) {
+    const Ray& ray = rays[next];
+    l.ray = &ray, l.out = &hits[next];
+    ++next;
+    l.slabs = slab_ray(ray, anchor_);
+    l.t_bound = ray.t_max;
+    l.best.reset(), l.best_face = nullptr;
+    l.leaf_count = 0;
+    l.top = 0;
+    l.stack[l.top++] = {0, 0, ray.t_min};
+  };
+  for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
+  std::size_t live = n_lanes;
+  while (live > 0) {
+    for (std::size_t i = 0; i < n_lanes; ++i) {
+      Lane& l = lanes[i];
+      if (!l.ray) continue;
+      if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
+        const Ray& ray = *l.ray;
+        for (std::uint32_t f = l.leaf_first; f < l.leaf_first + l.leaf_count; ++f) {
+          const LeafFace& lf = leaf_faces_[f];
+          const std::optional<Hit> h = detail::intersect_without_point(ray, mesh_, lf.face, lf.v);
+          if (h && (!l.best || nearer(ray, mesh_, *h, *l.best))) {
+            l.best = h;
+            l.best_face = &lf;
+            l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
+          }
+        }
+        l.leaf_count = 0;
+        continue;
+      }
+      bool stepped = false;
+      while (l.top > 0 && !stepped) {
+        const Entry e = l.stack[--l.top];
+        if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
+        if (e.count > 0) {
+          prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
+          l.leaf_first = e.first, l.leaf_count = e.count;
+        } else {
+          push_children(nodes_[e.first], l.slabs, l.t_bound, nodes_.data(), leaf_faces_.data(),
+                        l.stack, l.top);
+        }
+        stepped = true;
+      }
+      if (stepped) continue;
+      // The stack is empty: the ray is done.
+      if (l.best) detail::complete_point(*l.ray, mesh_, *l.best, l.best_face->v);
+      *l.out = l.best;
+      if (next < rays.size()) {
+        start(l);
+      } else {
+        l.ray = nullptr;
+        --live;
+      }
     }
-    return false;
-  });
-  if (best) detail::complete_point(ray, mesh_, *best);
-  return best;
+  }
 }
 
 bool Bvh::any_hit(const Ray& ray) const {
   check_ray(ray, "any_hit");
   bool found = false;
   double t_bound = ray.t_max;
-  traverse(ray, t_bound, [&](std::uint32_t face) {
-    found = detail::intersect_without_point(ray, mesh_, face).has_value();
+  traverse(ray, t_bound, [&](const LeafFace& f) {
+    found = detail::intersect_without_point(ray, mesh_, f.face, f.v).has_value();
     return found;
   });
   return found;
@@ -531,8 +701,8 @@ std::vector<Hit> Bvh::all_crossings(const Ray& ray) const {
   check_ray(ray, "all_crossings");
   std::vector<Hit> hits;
   double t_bound = ray.t_max;
-  traverse(ray, t_bound, [&](std::uint32_t face) {
-    if (auto h = detail::intersect_without_point(ray, mesh_, face)) hits.push_back(*h);
+  traverse(ray, t_bound, [&](const LeafFace& f) {
+    if (auto h = detail::intersect_without_point(ray, mesh_, f.face, f.v)) hits.push_back(*h);
     return false;
   });
   std::sort(hits.begin(), hits.end(),

@@ -147,13 +147,9 @@ struct Edge {
 // The filter of P(a, b) from the rounded differences A ≈ a - o, B ≈ b - o and their max-norms:
 // Σ|terms| <= 2 ‖A‖∞ ‖B‖∞ ‖d‖₁, so the bound 8u Σ|terms| is replaced by the cheaper 16u ‖A‖∞ ‖B‖∞ ‖d‖₁
 // (looser by at most a factor 2·3, which only makes the exact path run a little more often).
-Edge edge(const Vec3d& o, const Vec3d& d, double d1, const Vec3d& A, double A_max, const Vec3d& a,
-          std::uint32_t ia, const Vec3d& B, double B_max, const Vec3d& b, std::uint32_t ib) {
-  const double value = d.x * (A.y * B.z - A.z * B.y) + d.y * (A.z * B.x - A.x * B.z) +
-                       d.z * (A.x * B.y - A.y * B.x);
-  const Estimate P{value, 16 * u * A_max * B_max * d1 + kTiny};
-  if (P.value > P.bound) return {1, false, P.value, P.bound};
-  if (P.value < -P.bound) return {-1, false, P.value, P.bound};
+// What the filter could not decide (rare: out of line, so that the filter inlines).
+[[gnu::noinline]] Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a,
+                                  std::uint32_t ia, const Vec3d& b, std::uint32_t ib) {
   ++counters().predicate_exact;
   int p_sign = 0, ca[3], cb[3];  // sign of P; signs of (B × d)_k and (d × A)_k
   const E2 XA[3] = {E2::difference(a.x, o.x), E2::difference(a.y, o.y), E2::difference(a.z, o.z)};
@@ -183,6 +179,16 @@ Edge edge(const Vec3d& o, const Vec3d& d, double d1, const Vec3d& A, double A_ma
   if (p_sign != 0) return {p_sign, false, P.value, P.bound};
   return {sos_edge_sign(ca, cb, d, ia, ib), true, 0.0, 0.0};
 }
+[[gnu::always_inline]] inline Edge edge(const Vec3d& o, const Vec3d& d, double d1, const Vec3d& A,
+                                        double A_max, const Vec3d& a, std::uint32_t ia, const Vec3d& B,
+                                        double B_max, const Vec3d& b, std::uint32_t ib) {
+  const double value = d.x * (A.y * B.z - A.z * B.y) + d.y * (A.z * B.x - A.x * B.z) +
+                       d.z * (A.x * B.y - A.y * B.x);
+  const Estimate P{value, 16 * u * A_max * B_max * d1 + kTiny};
+  if (P.value > P.bound) [[likely]] return {1, false, P.value, P.bound};
+  if (P.value < -P.bound) [[likely]] return {-1, false, P.value, P.bound};
+  return edge_exact(o, d, P, a, ia, b, ib);
+}
 
 // num = det[a - o, b - o, c - o] and den = d · ((b - a) × (c - a)), exactly.
 struct ExactDistance {
@@ -211,7 +217,11 @@ namespace detail {
 
 std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
                                            std::uint32_t face) {
-  const auto& F = mesh.faces[face];
+  return intersect_without_point(ray, mesh, face, mesh.faces[face]);
+}
+
+std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
+                                           std::uint32_t face, const TriangleMesh::Face& F) {
   const Vec3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
   const Vec3d &o = ray.origin, &d = ray.direction;
 
@@ -268,7 +278,10 @@ std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& m
 }
 
 void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit) {
-  const auto& F = mesh.faces[hit.face];
+  complete_point(ray, mesh, hit, mesh.faces[hit.face]);
+}
+
+void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit, const TriangleMesh::Face& F) {
   const Vec3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
   const Vec3d &o = ray.origin, &d = ray.direction;
   // Barycentric coordinates λ_b = P(c, a)/den, λ_c = P(a, b)/den, den = ΣP, and

@@ -14,6 +14,9 @@
 #include <iostream>
 #include <limits>
 #include <random>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -31,6 +34,13 @@ TriangleMesh octahedron(double r = 1, Vec3d centre = {0, 0, 0}) {
   for (auto& v : m.vertices) v = v + centre;
   m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   return m;
+}
+
+// Appends part's vertices and faces to into (part's faces renumbered after into's vertices).
+void append(TriangleMesh& into, const TriangleMesh& part) {
+  const auto base = static_cast<std::uint32_t>(into.vertices.size());
+  into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
+  for (auto f : part.faces) into.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
 }
 
 TEST(Intersect, HitsTheInteriorWithCertifiedDistanceAndPoint) {
@@ -218,10 +228,7 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
   const TriangleMesh m = octahedron(1, {0.1, 0.2, 0.3});
   TriangleMesh big;
   for (int k = 0; k < 40; ++k) {  // 40 disjoint octahedra in a row: 320 faces
-    const TriangleMesh o = octahedron(0.4, {k * 1.0, 0, 0});
-    const std::uint32_t base = std::uint32_t(big.vertices.size());
-    big.vertices.insert(big.vertices.end(), o.vertices.begin(), o.vertices.end());
-    for (auto f : o.faces) big.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+    append(big, octahedron(0.4, {k * 1.0, 0, 0}));
   }
   const Bvh bvh(big);
   std::mt19937_64 rng(9);
@@ -256,10 +263,7 @@ TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
   for (const double offset : {0.0, 1e3, 1e6, 3.3e9}) {
     TriangleMesh big;
     for (int k = 0; k < 30; ++k) {  // 30 octahedra along a diagonal: 240 faces, many boxes
-      const TriangleMesh o = octahedron(0.375, {offset + k * 0.5, offset + k * 0.25, offset - k * 0.125});
-      const std::uint32_t base = std::uint32_t(big.vertices.size());
-      big.vertices.insert(big.vertices.end(), o.vertices.begin(), o.vertices.end());
-      for (auto f : o.faces) big.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+      append(big, octahedron(0.375, {offset + k * 0.5, offset + k * 0.25, offset - k * 0.125}));
     }
     const Bvh bvh(big);
     ASSERT_EQ(bvh.check_bounds(), "") << offset;
@@ -295,6 +299,122 @@ TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
     }
     EXPECT_GT(crossings, 1000u) << offset;  // the rays do meet the mesh
   }
+}
+
+TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce) {
+  // The slab tests' range edges: directions scaled by 2^±100 and beyond, a direction component
+  // 2^-63 or 2^-66 of the others (the ray nearly in a box's plane), origins 2^59 and 2^61 away,
+  // and a mesh whose boxes reach 2^62. Rays aimed at vertices (on box planes) and edge
+  // midpoints must find what a loop over every face finds, one by one and in a batch.
+  TriangleMesh big;
+  for (int k = 0; k < 24; ++k) append(big, octahedron(0.375, {k * 0.5, k * 0.25, -k * 0.125}));
+  TriangleMesh wide = big;  // and one octahedron far away: boxes up to 2^62
+  append(wide, octahedron(0.375, {0x1p+62, 0, 0}));
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  for (const TriangleMesh* mesh : {&big, &wide}) {
+    const Bvh bvh(*mesh);
+    ASSERT_EQ(bvh.check_bounds(), "");
+    std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
+    std::size_t crossings = 0;
+    int case_no = 0;
+    // direction scale, size of the small component, distance of the origin (0: near the mesh)
+    const std::array<std::array<double, 3>, 9> cases{{{1, 0, 0},
+                                                      {0x1p-100, 0, 0}, {0x1p-102, 0, 0},
+                                                      {0x1p+100, 0, 0}, {0x1p+102, 0, 0},
+                                                      {1, 0x1p-63, 0}, {1, 0x1p-66, 0},
+                                                      {1, 0, 0x1p+59}, {1, 0, 0x1p+61}}};
+    for (const auto& [scale, small, far] : cases) {
+      std::vector<Ray> rays;
+      for (int i = 0; i < 600; ++i) {
+        const Vec3d& a = big.vertices[pick(rng)];
+        const Vec3d& b = big.vertices[pick(rng)];
+        const Vec3d target = i % 2 ? a : 0.5 * (a + b);  // a vertex, or mostly an edge midpoint
+        Vec3d d{uni(rng), uni(rng), uni(rng)};
+        if (small != 0) d[i % 3] = (i % 4 < 2 ? 1 : -1) * small;  // nearly in a box's plane
+        // From afar, along x: drifting by at most 1/8 in y and z over the 2^59 or 2^61 travelled.
+        if (far != 0) d = {-1, uni(rng) * (0.125 / far), uni(rng) * (0.125 / far)};
+        d = d * scale;
+        const Vec3d o = far != 0 ? target + Vec3d{far, 0, 0}
+                                 : target - (4 / std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)})) * d;
+        rays.push_back({o, d});
+      }
+      std::vector<std::optional<Hit>> batch(rays.size());
+      bvh.first_hits(rays, batch);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Ray& ray = rays[i];
+        std::optional<Hit> best;
+        std::size_t count = 0;
+        for (std::uint32_t f = 0; f < mesh->faces.size(); ++f) {
+          const auto h = snell::intersect(ray, *mesh, f);
+          if (!h) continue;
+          ++count;
+          if (!best || snell::nearer(ray, *mesh, *h, *best)) best = h;
+        }
+        crossings += count;
+        ASSERT_EQ(bool(batch[i]), bool(best)) << "case " << case_no << " " << ray;
+        if (best) {
+          EXPECT_EQ(batch[i]->face, best->face) << "case " << case_no << " " << ray;
+        }
+        EXPECT_EQ(bvh.all_crossings(ray).size(), count) << "case " << case_no << " " << ray;
+        EXPECT_EQ(bvh.any_hit(ray), count > 0) << "case " << case_no << " " << ray;
+      }
+      ++case_no;
+    }
+    EXPECT_GT(crossings, 5000u);  // the rays do meet the mesh
+  }
+}
+
+TEST(Bvh, FirstHitsTracesABatchWithTheAnswersOfFirstHitRayByRay) {
+  // first_hits interleaves up to eight rays' traversals; each answer must be first_hit's, whatever
+  // the batch's size (a lane refilled many times, fewer rays than lanes, none) and order. Rays
+  // aimed at vertices and edge midpoints (ties broken symbolically) and random ones, some missing.
+  TriangleMesh big;
+  for (int k = 0; k < 40; ++k) append(big, octahedron(0.4, {k * 1.0, 0, 0}));
+  const Bvh bvh(big);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3d& a = big.vertices[pick(rng)];
+    const Vec3d& b = big.vertices[pick(rng)];
+    const Vec3d o{uni(rng) * 45, uni(rng) * 3, uni(rng) * 3};
+    if (i % 3 == 0) rays.push_back({o, a - o});                  // at a vertex
+    else if (i % 3 == 1) rays.push_back({o, 0.5 * (a + b) - o});  // at (near) an edge midpoint
+    else rays.push_back({o, {uni(rng), uni(rng) * 0.05, uni(rng) * 0.05}, 0.0, 1 + 20 * std::fabs(uni(rng))});
+  }
+  std::size_t hits = 0;
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{5}, std::size_t{8},
+                              std::size_t{9}, rays.size()}) {
+    std::vector<std::optional<Hit>> got(n, Hit{});  // filled with hits, so a miss must be written
+    bvh.first_hits(std::span<const Ray>(rays.data(), n), got);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto want = bvh.first_hit(rays[i]);
+      ASSERT_EQ(bool(got[i]), bool(want)) << n << " " << i << " " << rays[i];
+      if (!want) continue;
+      hits += n == rays.size();
+      EXPECT_EQ(got[i]->face, want->face) << n << " " << i;
+      EXPECT_EQ(got[i]->t, want->t) << n << " " << i;
+      EXPECT_EQ(got[i]->t_error, want->t_error) << n << " " << i;
+      EXPECT_EQ(got[i]->point, want->point) << n << " " << i;
+      EXPECT_EQ(got[i]->entering, want->entering) << n << " " << i;
+    }
+  }
+  EXPECT_GT(hits, 800u);  // most rays meet the mesh
+  // Bad input: the batch is checked before anything is written, and the message names the ray.
+  std::vector<Ray> bad(rays.begin(), rays.begin() + 20);
+  bad[13].direction = {0, 0, 0};
+  std::vector<std::optional<Hit>> out(bad.size());
+  try {
+    bvh.first_hits(bad, out);
+    ADD_FAILURE() << "no exception";
+  } catch (const snell::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("ray 13: direction is the zero vector"), std::string::npos) << e.what();
+  }
+  for (const auto& h : out) EXPECT_FALSE(h);
+  std::vector<std::optional<Hit>> short_out(3);
+  EXPECT_THROW(bvh.first_hits(bad, short_out), snell::InvalidInput);
 }
 
 TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {

@@ -7,16 +7,21 @@
 // Build: binned surface-area heuristic (16 bins on centroids), subtrees built in parallel with
 // TBB, then the binary tree collapsed into a 4-wide one (each node holds the boxes of up to four
 // children, the largest interior child replaced by its two until there are four). Boxes are
-// stored in float relative to an anchor (the centre of the mesh's box), rounded outward, so they
+// stored in float relative to an anchor (the centre of the vertices' box), rounded outward, so they
 // contain their faces exactly and stay tight however far the mesh lies from the origin.
 // Traversal: SSE2 slab tests in double, four boxes per node, the ray's origin bracketed against
 // the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
 // because of rounding: the tree only prunes, and every decision about a face — crossed or not,
 // which crossing is nearer — is the exact one of intersect.hpp. Children are visited near to
-// far, and a box entered beyond the current hit's upper bound (t + t_error) is dropped. Memory:
-// 128 bytes per node (about 0.21 nodes per face), 4 bytes per face for the face order, plus the
-// mesh itself (12 bytes per face, 24 per vertex): about 55 bytes per face for a closed mesh
-// (measured in intersect_bench).
+// far, and a box entered beyond the current hit's upper bound (t + t_error) is dropped. A leaf's
+// faces are copied in leaf order (corner indices and face index, 16 bytes), so that a leaf loads
+// its vertices directly rather than through a face order and the mesh's face array, and it
+// issues all its vertex loads before its first test. The traversal is bound by memory latency
+// on large meshes, so first_hits interleaves up to eight rays (a traversal step of each in turn,
+// each step prefetching what its ray needs next), and first_hit is that loop for one ray.
+// Memory: 128 bytes per node (about 0.17 nodes per face, leaves of up to 6 faces), 16 bytes per
+// face for the leaf copies, plus the mesh itself (12 bytes per face, 24 per vertex): about 62
+// bytes per face for a closed mesh (measured in intersect_bench).
 //
 // Bad input throws snell::InvalidInput: a face index out of range or a non-finite vertex when
 // building (naming the face or vertex), a non-finite or zero direction, a non-finite origin or
@@ -29,13 +34,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace snell {
 
 struct BvhOptions {
-  int max_leaf_size = 4;          ///< faces per leaf at most (SAH may stop earlier)
+  int max_leaf_size = 6;          ///< faces per leaf at most (SAH may stop earlier)
   int parallel_threshold = 4096;  ///< subtrees with more faces than this are built in parallel
 };
 
@@ -47,6 +53,10 @@ class Bvh {
 
   /// The nearest crossing in (t_min, t_max], if any.
   std::optional<Hit> first_hit(const Ray& ray) const;
+  /// first_hit for every ray: hits[i] for rays[i] (the sizes must match), the same answers, with
+  /// several rays traversed at once so that their memory loads overlap (faster for many rays).
+  /// Every ray is checked first: an invalid one throws, naming its index, and nothing is written.
+  void first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
   /// Whether there is any crossing in (t_min, t_max] (occlusion); stops at the first found.
   bool any_hit(const Ray& ray) const;
   /// Every crossing in (t_min, t_max], in exact order of t (ties by face index).
@@ -65,18 +75,27 @@ class Bvh {
   // which every ray misses.
   struct alignas(64) Node {
     float box[2][3][4];       ///< [lo, hi][axis][child], minus anchor_
-    std::uint32_t first[4];   ///< leaf: index into order_; interior: index of the child node
+    std::uint32_t first[4];   ///< leaf: index into leaf_faces_; interior: index of the child node
     std::uint32_t count[4];   ///< leaf: number of faces (> 0); interior or empty slot: 0
   };
   static_assert(sizeof(Node) == 128);
 
+  // A face as the leaves hold it, in leaf order: its corners' indices, copied from the mesh, so
+  // that a leaf reaches its vertices with one dependent load less, and its index in the mesh.
+  struct alignas(16) LeafFace {
+    TriangleMesh::Face v;
+    std::uint32_t face;
+  };
+  static_assert(sizeof(LeafFace) == 16);
+
   template <class Visit>
   void traverse(const Ray& ray, double& t_bound, Visit&& visit) const;
+  void trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
 
   TriangleMesh mesh_;
-  Vec3d anchor_{0, 0, 0};  ///< the centre of the mesh's box, rounded: the origin of the node boxes
+  Vec3d anchor_{0, 0, 0};  ///< the centre of the vertices' box, rounded: the origin of the node boxes
   std::vector<Node> nodes_;
-  std::vector<std::uint32_t> order_;
+  std::vector<LeafFace> leaf_faces_;
 };
 
 }  // namespace snell
