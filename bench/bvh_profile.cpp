@@ -1,12 +1,13 @@
 // bvh_profile — snell's Bvh alone, for perf and quick iteration (intersect_bench runs every engine
 // and the robustness sets; this runs one query loop and nothing else).
 //
-//   bvh_profile [K] [RAYS] [REPEAT] [OFFSET]
+//   bvh_profile [K] [RAYS] [REPEAT] [OFFSET] [single|batch]
 //
 // Builds icosphere(K) (default 7) translated by (OFFSET, OFFSET, OFFSET) (default 0), traces RAYS
 // (default 10^6) of intersect_bench's incoherent set (a), moved by the same offset, with first_hit
 // on one thread REPEAT times (default 3), and prints the best of five build times, bytes per triangle, Mrays/s of
-// each pass, hits, and the exactness counters per ray.
+// each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
+// one first_hits call, single with one first_hit call per ray.
 #include "ray_sets.hpp"
 
 #include <snell/core/bvh.hpp>
@@ -17,6 +18,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <optional>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
@@ -24,6 +29,7 @@ int main(int argc, char** argv) {
   const std::size_t n = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1'000'000;
   const int repeat = argc > 3 ? std::atoi(argv[3]) : 3;
   const double s = argc > 4 ? std::atof(argv[4]) : 0.0;
+  const bool batch = argc <= 5 || std::string(argv[5]) != "single";
   snell::TriangleMesh mesh = snell::icosphere(k);
   for (snell::Vec3d& v : mesh.vertices) v = v + snell::Vec3d{s, s, s};
   double build_ms = 1e300;  // the best of five builds, the machine being shared
@@ -41,12 +47,29 @@ int main(int argc, char** argv) {
   for (int pass = 0; pass < repeat; ++pass) {
     snell::exactness_counters() = {};
     std::size_t hits = 0;
+    // Also the thread's CPU time: on a shared machine, wall time counts the time preempted too.
+    const auto cpu_now = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
+    const double c1 = cpu_now();
     const auto t1 = Clock::now();
-    for (const auto& r : rays) hits += bvh.first_hit({r.o, r.d}).has_value();
+    if (batch) {
+      std::vector<snell::Ray> queries;
+      queries.reserve(rays.size());
+      for (const auto& r : rays) queries.push_back({r.o, r.d});
+      std::vector<std::optional<snell::Hit>> out(rays.size());
+      bvh.first_hits(queries, out);
+      for (const auto& h : out) hits += h.has_value();
+    } else {
+      for (const auto& r : rays) hits += bvh.first_hit({r.o, r.d}).has_value();
+    }
     const double sec = std::chrono::duration<double>(Clock::now() - t1).count();
+    const double cpu_sec = cpu_now() - c1;
     const auto& c = snell::exactness_counters();
-    std::printf("pass %d: %.3f Mrays/s, %zu hits, per ray: %.4f predicate_exact, %.5f symbolic_ties\n",
-                pass, static_cast<double>(n) / sec * 1e-6, hits,
+    std::printf("pass %d: %.3f Mrays/s (%.3f per CPU second), %zu hits, per ray: %.4f predicate_exact, %.5f symbolic_ties\n",
+                pass, static_cast<double>(n) / sec * 1e-6, static_cast<double>(n) / cpu_sec * 1e-6, hits,
                 static_cast<double>(c.predicate_exact) / static_cast<double>(n),
                 static_cast<double>(c.symbolic_ties) / static_cast<double>(n));
   }

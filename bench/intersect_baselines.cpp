@@ -133,6 +133,23 @@ class EmbreeEngine final : public Engine {
     return Hit{rh.hit.primID, static_cast<double>(rh.ray.tfar)};
   }
 
+  std::size_t count_first_hits(std::span<const Ray> rays) const override {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    std::vector<RTCRayHit> rh(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      rh[i] = RTCRayHit{};
+      rh[i].ray = embree_ray(rays[i].o, rays[i].d);
+      rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect1M(scene_, &context, rh.data(), static_cast<unsigned>(rh.size()), sizeof(RTCRayHit));
+    std::size_t hits = 0;
+    for (const RTCRayHit& h : rh) hits += h.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    return hits;
+  }
+
   int count_crossings(const Vec3d& o, const Vec3d& d) const override {
     std::vector<unsigned> faces;
     faces.reserve(8);

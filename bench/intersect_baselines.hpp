@@ -9,6 +9,9 @@
 //   first_hit(o, d)          the nearest hit with t >= 0 on the ray o + t d (d unnormalised), face
 //                            index into mesh.faces and t in units of d; nullopt on a miss. Thread
 //                            safe: called concurrently from TBB workers after build().
+//   count_first_hits(rays)   first_hit for a batch of rays, through the engine's batch interface
+//                            where it has one (snell: Bvh::first_hits; Embree: rtcIntersect1M,
+//                            its stream interface, incoherent); the number of hits. Thread safe.
 //   count_crossings(o, d)    the number of distinct faces the ray hits, t >= 0 — every hit along the
 //                            ray, each face counted once even if the engine reports it twice. This
 //                            is what exposes a leak (0 from inside) or a double hit on a shared edge
@@ -18,6 +21,8 @@
 //
 // Engines are polymorphic (one virtual call per ray, a few ns against ~100 ns+ per traversal, the
 // same for every engine).
+#include "ray_sets.hpp"
+
 #include <snell/core/mesh.hpp>
 #include <snell/core/vec3.hpp>
 
@@ -25,6 +30,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace snell::bench {
@@ -40,6 +46,12 @@ class Engine {
   virtual std::string name() const = 0;
   virtual void build(const TriangleMesh& mesh) = 0;
   virtual std::optional<Hit> first_hit(const Vec3d& o, const Vec3d& d) const = 0;
+  /// Engines without a batch interface: first_hit, ray by ray.
+  virtual std::size_t count_first_hits(std::span<const Ray> rays) const {
+    std::size_t hits = 0;
+    for (const Ray& r : rays) hits += first_hit(r.o, r.d).has_value();
+    return hits;
+  }
   virtual int count_crossings(const Vec3d& o, const Vec3d& d) const = 0;
   virtual std::size_t bytes() const = 0;
   virtual std::string bytes_note() const = 0;

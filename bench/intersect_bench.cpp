@@ -15,8 +15,9 @@
 // Epick). Per mesh it prints:
 //   1. build time (ms, wall clock, the second of two builds), bytes per triangle, Mrays/s of
 //      first_hit on set (a) with 1 and 2 threads (TBB parallel_for over the rays, in a task_arena
-//      of that many threads), the cores the 2-thread pass really got (CPU time / wall time), and
-//      the hits on (a);
+//      of that many threads), the cores the 2-thread pass really got (CPU time / wall time), the
+//      hits on (a), and the same Mrays/s through each engine's batch interface, 512 rays per
+//      call (Engine::count_first_hits: snell Bvh::first_hits, Embree rtcIntersect1M, CGAL none);
 //   2. the robustness counts on sets (b)-(d) (ray_sets.hpp) from each inside point c:
 //        in  (1 crossing expected):  miss = 0 crossings, dup = more than 1,
 //        out (2 crossings expected): odd = odd count (wrong parity), !=2 = any count but 2,
@@ -24,8 +25,9 @@
 //              for the outside rays — so a leak at the entry shows as the exit hit, t ~ 3);
 //      followed by the crossing-count histogram of every set where an engine was wrong, for all
 //      its rays and for those exactly through the vertex or edge (in double);
-//   3. ratios: every engine relative to embree-robust (build time, bytes, throughput) and
-//      throughput relative to cgal.
+//   3. ratios: every engine relative to embree-robust (build time, bytes, throughput ray by ray
+//      and batch against batch) and throughput relative to cgal; then snell's batch against
+//      embree-robust's rtcIntersect1 and cgal (the targets).
 // The robustness sets are traced with 2 threads; their counts do not depend on the thread count.
 #include "intersect_baselines.hpp"
 #include "ray_sets.hpp"
@@ -130,8 +132,10 @@ double cpu_seconds() {
          1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+// batch: each TBB chunk of 512 rays goes to count_first_hits (the engine's batch interface);
+// else to first_hit, ray by ray.
 Throughput first_hit_throughput(const Engine& e, const std::vector<Ray>& rays, int threads,
-                                int repeat) {
+                                int repeat, bool batch) {
   tbb::task_arena arena(threads);
   Throughput best;
   for (int r = 0; r < repeat; ++r) {
@@ -141,8 +145,12 @@ Throughput first_hit_throughput(const Engine& e, const std::vector<Ray>& rays, i
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 512), [&](const auto& range) {
         std::size_t local = 0;
-        for (std::size_t i = range.begin(); i != range.end(); ++i)
-          local += e.first_hit(rays[i].o, rays[i].d).has_value();
+        if (batch) {
+          local = e.count_first_hits(std::span<const Ray>(rays.data() + range.begin(), range.size()));
+        } else {
+          for (std::size_t i = range.begin(); i != range.end(); ++i)
+            local += e.first_hit(rays[i].o, rays[i].d).has_value();
+        }
         hits += local;
       });
     });
@@ -235,7 +243,8 @@ struct EngineResult {
   std::string name, bytes_note;
   double build_ms = 0;
   std::size_t bytes = 0;
-  Throughput t1, t2;
+  Throughput t1, t2;    // first_hit, ray by ray
+  Throughput b1, b2;    // count_first_hits, 512 rays per call
   Tally sets[kOrigins.size()][kSets.size()];
 };
 
@@ -283,14 +292,16 @@ void print_mesh(int k, const snell::TriangleMesh& mesh, const snell::bench::Edge
               k, mesh.faces.size(), mesh.vertices.size(), edges.edges.size(),
               edges.closed ? "closed" : "NOT CLOSED", midpoints.exact, midpoints.points.size());
 
-  std::printf("\n%-14s %10s %7s %10s %10s %6s %10s\n", "engine", "build ms", "B/tri", "Mray/s 1T",
-              "Mray/s 2T", "cores", "hits (a)");
+  std::printf("\n%-14s %10s %7s %10s %10s %6s %10s %10s %10s\n", "engine", "build ms", "B/tri",
+              "Mray/s 1T", "Mray/s 2T", "cores", "hits (a)", "batch 1T", "batch 2T");
   for (const auto& r : results)
-    std::printf("%-14s %10.1f %7.1f %10.2f %10.2f %6.2f %10zu\n", r.name.c_str(), r.build_ms,
-                double(r.bytes) / double(mesh.faces.size()), r.t1.mrays_per_s, r.t2.mrays_per_s,
-                r.t2.cores, r.t1.hits);
+    std::printf("%-14s %10.1f %7.1f %10.2f %10.2f %6.2f %10zu %10.2f %10.2f\n", r.name.c_str(),
+                r.build_ms, double(r.bytes) / double(mesh.faces.size()), r.t1.mrays_per_s,
+                r.t2.mrays_per_s, r.t2.cores, r.t1.hits, r.b1.mrays_per_s, r.b2.mrays_per_s);
   std::printf("  (a) %zu incoherent rays, first hit, best of %d passes; cores = CPU time / wall time "
-              "of the best 2-thread pass (< 2: the shared machine's other core was busy)\n",
+              "of the best 2-thread pass (< 2: the shared machine's other core was busy); batch = 512 "
+              "rays per call of the engine's batch interface (snell Bvh::first_hits, Embree "
+              "rtcIntersect1M incoherent, CGAL none: ray by ray)\n",
               opt.rays, opt.repeat);
   std::printf("  bytes:");
   for (const auto& r : results) std::printf(" %s %s;", r.name.c_str(), r.bytes_note.c_str());
@@ -345,22 +356,31 @@ void print_mesh(int k, const snell::TriangleMesh& mesh, const snell::bench::Edge
     if (r.name == "cgal") cgal = &r;
   }
   if (!ref) return;
-  std::printf("\nratios (engine / embree-robust; throughput also / cgal; > 1 = more time, bytes or speed)\n");
-  std::printf("%-14s %9s %7s %10s %10s %12s %12s\n", "engine", "build", "bytes", "Mray/s 1T",
-              "Mray/s 2T", "1T / cgal", "2T / cgal");
+  std::printf("\nratios (engine / embree-robust; throughput also / cgal; > 1 = more time, bytes or speed;"
+              " batch / embree-robust's batch)\n");
+  std::printf("%-14s %9s %7s %10s %10s %10s %10s %12s %12s\n", "engine", "build", "bytes", "Mray/s 1T",
+              "Mray/s 2T", "batch 1T", "batch 2T", "1T / cgal", "2T / cgal");
   for (const auto& r : results) {
     if (&r == ref) continue;
-    std::printf("%-14s %8.2fx %6.2fx %9.2fx %9.2fx", r.name.c_str(), r.build_ms / ref->build_ms,
-                double(r.bytes) / double(ref->bytes), r.t1.mrays_per_s / ref->t1.mrays_per_s,
-                r.t2.mrays_per_s / ref->t2.mrays_per_s);
+    std::printf("%-14s %8.2fx %6.2fx %9.2fx %9.2fx %9.2fx %9.2fx", r.name.c_str(),
+                r.build_ms / ref->build_ms, double(r.bytes) / double(ref->bytes),
+                r.t1.mrays_per_s / ref->t1.mrays_per_s, r.t2.mrays_per_s / ref->t2.mrays_per_s,
+                r.b1.mrays_per_s / ref->b1.mrays_per_s, r.b2.mrays_per_s / ref->b2.mrays_per_s);
     if (cgal && &r != cgal)
       std::printf(" %11.2fx %11.2fx", r.t1.mrays_per_s / cgal->t1.mrays_per_s,
                   r.t2.mrays_per_s / cgal->t2.mrays_per_s);
     std::printf("\n");
   }
   if (cgal)
-    std::printf("%-14s %9s %7s %10s %10s %11.2fx %11.2fx\n", "embree-robust", "", "", "", "",
-                ref->t1.mrays_per_s / cgal->t1.mrays_per_s, ref->t2.mrays_per_s / cgal->t2.mrays_per_s);
+    std::printf("%-14s %9s %7s %10s %10s %10s %10s %11.2fx %11.2fx\n", "embree-robust", "", "", "", "",
+                "", "", ref->t1.mrays_per_s / cgal->t1.mrays_per_s, ref->t2.mrays_per_s / cgal->t2.mrays_per_s);
+  // The target reads snell against Embree robust's rtcIntersect1 (its single-ray call).
+  for (const auto& r : results)
+    if (r.name == "snell" && cgal)
+      std::printf("snell batch / embree-robust rtcIntersect1: %.2fx 1T, %.2fx 2T; snell batch / cgal: "
+                  "%.2fx 1T, %.2fx 2T\n",
+                  r.b1.mrays_per_s / ref->t1.mrays_per_s, r.b2.mrays_per_s / ref->t2.mrays_per_s,
+                  r.b1.mrays_per_s / cgal->t1.mrays_per_s, r.b2.mrays_per_s / cgal->t2.mrays_per_s);
 }
 
 }  // namespace
@@ -403,10 +423,13 @@ int main(int argc, char** argv) {
       r.build_ms = ms_since(t0);
       r.bytes = e.bytes();
       r.bytes_note = e.bytes_note();
-      r.t1 = first_hit_throughput(e, incoherent, 1, opt.repeat);
-      r.t2 = first_hit_throughput(e, incoherent, 2, opt.repeat);
-      std::fprintf(stderr, "[%s: build %.0f ms, (a) %.2f / %.2f Mrays/s]\n", r.name.c_str(),
-                   r.build_ms, r.t1.mrays_per_s, r.t2.mrays_per_s);
+      r.t1 = first_hit_throughput(e, incoherent, 1, opt.repeat, false);
+      r.t2 = first_hit_throughput(e, incoherent, 2, opt.repeat, false);
+      r.b1 = first_hit_throughput(e, incoherent, 1, opt.repeat, true);
+      r.b2 = first_hit_throughput(e, incoherent, 2, opt.repeat, true);
+      std::fprintf(stderr, "[%s: build %.0f ms, (a) %.2f / %.2f Mrays/s, batch %.2f / %.2f]\n",
+                   r.name.c_str(), r.build_ms, r.t1.mrays_per_s, r.t2.mrays_per_s, r.b1.mrays_per_s,
+                   r.b2.mrays_per_s);
     }
 
     std::size_t exact[kOrigins.size()][kSets.size()] = {};
