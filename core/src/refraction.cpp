@@ -211,6 +211,7 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     }
   } else {
     std::size_t k = 0;
+    bool all_certified = true;
     for (std::size_t i = 0; i < count; ++i) {
       const bool sure = sure_tir[i] != 0;
       const std::size_t j = std::min(k, m - 1);
@@ -219,8 +220,10 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
       out[i].cos_t = sure ? 0.0 : l.ct[j];
       out[i].eta = eta[i];
       certified[i] = sure || l.ok[j] != 0;
+      all_certified &= certified[i];
       k += sure ? 0 : 1;
     }
+    if (all_certified) return;  // the common case: no second pass to look for
   }
   // The second pass, for declined lanes out of range (none, in the common case): lane k is a
   // rescaled copy of ray lane[k].
