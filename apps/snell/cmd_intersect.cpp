@@ -8,7 +8,7 @@
 //                                                                       exact order of t ([] if none)
 //      {"line": N, "error": "..."}                                      in place of a bad line
 // The mesh is read once (snell::read_mesh) and one snell::Bvh is built; every line is one
-// certified first_hit or all_crossings query on it.
+// certified first_hit (answered in batches through first_hits) or all_crossings query on it.
 #include "commands.hpp"
 #include "jsonl.hpp"
 
@@ -151,9 +151,57 @@ int intersect_main(Args args) {
                        {"t_max", FieldKind::scalar, false}});
   BufferedOutput out(stdout);
   std::string line;
-  std::vector<Hit> hits;
   long long line_no = 0;
   BatchReport report("snell intersect");
+
+  // First hits are answered kBatch lines at a time through Bvh::first_hits (the same answers as
+  // first_hit ray by ray, about twice as fast on meshes larger than the caches); each line keeps
+  // its place in the output. A batch holding a bad ray is answered ray by ray instead, so that
+  // the bad one gets first_hit's own message.
+  constexpr std::size_t kBatch = 512;
+  struct Pending {
+    long long line_no;
+    std::string error;  ///< the line's error message, or empty: rays[ray] is its ray
+    std::size_t ray;
+  };
+  std::vector<Pending> pending;
+  std::vector<Ray> rays;
+  std::vector<std::optional<Hit>> found;
+  const auto answer_pending = [&] {
+    found.assign(rays.size(), std::nullopt);
+    try {
+      bvh->first_hits(rays, found);
+    } catch (const InvalidInput&) {
+      for (Pending& p : pending) {
+        if (!p.error.empty()) continue;
+        try {
+          found[p.ray] = bvh->first_hit(rays[p.ray]);
+        } catch (const InvalidInput& e) {
+          p.error = e.what();
+        }
+      }
+    }
+    for (const Pending& p : pending) {
+      if (!p.error.empty()) {
+        report.reject(out, p.line_no, p.error);
+      } else if (const std::optional<Hit>& hit = found[p.ray]; !hit) {
+        out.buffer() += "null\n";
+      } else {
+        try {
+          check_finite(*hit);  // before anything is appended
+          append_hit(out.buffer(), *hit, format);
+          out.buffer() += '\n';
+        } catch (const InvalidInput& e) {
+          report.reject(out, p.line_no, e.what());
+        }
+      }
+      out.commit();
+    }
+    pending.clear();
+    rays.clear();
+  };
+
+  std::vector<Hit> hits;
   while (std::getline(std::cin, line)) {
     ++line_no;
     if (is_blank(line)) continue;
@@ -162,28 +210,32 @@ int intersect_main(Args args) {
       Ray ray{parser.vec3(f_o), parser.vec3(f_d)};
       if (parser.has(f_t_min)) ray.t_min = parser.scalar(f_t_min);
       if (parser.has(f_t_max)) ray.t_max = parser.scalar(f_t_max);
-      std::string& buf = out.buffer();
-      if (all) {
-        hits = bvh->all_crossings(ray);  // throws before anything is appended
-        for (const Hit& h : hits) check_finite(h);
-        buf += '[';
-        for (std::size_t i = 0; i < hits.size(); ++i) {
-          if (i) buf += ", ";
-          append_hit(buf, hits[i], format);
-        }
-        buf += "]\n";
-      } else if (const std::optional<Hit> hit = bvh->first_hit(ray)) {
-        check_finite(*hit);
-        append_hit(buf, *hit, format);
-        buf += '\n';
-      } else {
-        buf += "null\n";
+      if (!all) {
+        pending.push_back({line_no, {}, rays.size()});
+        rays.push_back(ray);
+        if (pending.size() == kBatch) answer_pending();
+        continue;
       }
+      hits = bvh->all_crossings(ray);  // throws before anything is appended
+      for (const Hit& h : hits) check_finite(h);
+      std::string& buf = out.buffer();
+      buf += '[';
+      for (std::size_t i = 0; i < hits.size(); ++i) {
+        if (i) buf += ", ";
+        append_hit(buf, hits[i], format);
+      }
+      buf += "]\n";
     } catch (const InvalidInput& e) {
+      if (!all) {  // in its place among the pending lines
+        pending.push_back({line_no, e.what(), 0});
+        if (pending.size() == kBatch) answer_pending();
+        continue;
+      }
       report.reject(out, line_no, e.what());
     }
     out.commit();
   }
+  answer_pending();
   return report.finish(out, line_no, std::cin.bad()) ? exit_ok : exit_bad_input;
 #endif
 }

@@ -153,6 +153,9 @@ if(TARGET snell::geometry)
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=intersect -DARG=${octahedron}
             -DINPUT=${data}/intersect_isolation.jsonl -DOUTPUT=${out}/intersect_isolation "-DBAD_LINES=3;5;7"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_isolation.cmake)
+  add_test(NAME snell_intersect_batches_agree_with_all
+    COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DMESH=${octahedron}
+            -DOUTPUT=${out}/intersect_batches -P ${CMAKE_CURRENT_SOURCE_DIR}/intersect_batches.cmake)
   add_test(NAME snell_intersect_all
     COMMAND ${CMAKE_COMMAND} -DSNELL=$<TARGET_FILE:snell> -DCOMMAND=intersect -DARG=${octahedron}
             -DOPTION=--all

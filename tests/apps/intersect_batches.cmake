@@ -1,0 +1,85 @@
+# intersect_batches.cmake — `snell intersect` answers first hits in batches of 512 lines
+# (Bvh::first_hits); across several batches, with a bad line in the middle of one, every line's
+# first-hit answer must be the first crossing that --all (ray by ray, all_crossings) lists for it:
+# the same face, t, bound, point and side, byte for byte; null where --all lists none; the same
+# error line where the line is bad.
+#
+#   cmake -DSNELL=<exe> -DMESH=<the octahedron of tests/apps/data/octahedron.off> -DOUTPUT=<prefix>
+#         -P intersect_batches.cmake
+foreach(var SNELL MESH OUTPUT)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "intersect_batches.cmake: ${var} is not set")
+  endif()
+endforeach()
+
+# 1300 rays (three batches, the last one partial) from z = 200, aimed at the points (c, e, 0)
+# with c, e in {-1, 0, 1}: on the unit octahedron these are its centre (a hit), four of its
+# vertices (hit exactly: one face must answer) and four points outside it (misses, or a graze).
+# Line 700 has a zero direction, line 701 does not parse.
+set(n 1300)
+set(input "")
+math(EXPR last "${n} - 1")
+foreach(i RANGE ${last})
+  math(EXPR line "${i} + 1")
+  math(EXPR a "(${i} * 37) % 101 - 50")
+  math(EXPR b "(${i} * 61) % 103 - 51")
+  math(EXPR c "${i} % 3 - 1")
+  math(EXPR e "(${i} / 3) % 3 - 1")
+  math(EXPR dx "${c} - ${a}")
+  math(EXPR dy "${e} - ${b}")
+  if(line EQUAL 700)
+    string(APPEND input "{\"o\": [${a}, ${b}, 200], \"d\": [0, 0, 0]}\n")
+  elseif(line EQUAL 701)
+    string(APPEND input "{\"o\": [${a}, ${b}, 200], \"d\": [1, 2]}\n")
+  else()
+    string(APPEND input "{\"o\": [${a}, ${b}, 200], \"d\": [${dx}, ${dy}, -200]}\n")
+  endif()
+endforeach()
+file(WRITE "${OUTPUT}.in.jsonl" "${input}")
+
+foreach(mode first all)
+  set(option)
+  if(mode STREQUAL "all")
+    set(option --all)
+  endif()
+  execute_process(COMMAND "${SNELL}" intersect "${MESH}" ${option} INPUT_FILE "${OUTPUT}.in.jsonl"
+    OUTPUT_FILE "${OUTPUT}.${mode}.jsonl" ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 1)
+    message(FATAL_ERROR "snell intersect ${option}: exit status ${rc} with two bad lines, expected 1\n${err}")
+  endif()
+  file(STRINGS "${OUTPUT}.${mode}.jsonl" ${mode}_lines)
+  list(LENGTH ${mode}_lines count)
+  if(NOT count EQUAL n)
+    message(FATAL_ERROR "snell intersect ${option}: ${count} answers to ${n} lines")
+  endif()
+endforeach()
+
+set(hits 0)
+foreach(i RANGE ${last})
+  math(EXPR line "${i} + 1")
+  list(GET first_lines ${i} first)
+  list(GET all_lines ${i} all)
+  if(all MATCHES "^\\[\\]$")
+    set(expected "null")
+  elseif(all MATCHES "^\\[({[^}]*})")
+    set(expected "${CMAKE_MATCH_1}")
+    math(EXPR hits "${hits} + 1")
+  else()
+    string(REPLACE "all_crossings" "first_hit" expected "${all}")  # an error line
+  endif()
+  if(NOT first STREQUAL expected)
+    message(FATAL_ERROR "line ${line}: first hit\n  ${first}\nbut --all's first crossing is\n  ${expected}")
+  endif()
+endforeach()
+foreach(line 700 701)
+  math(EXPR i "${line} - 1")
+  list(GET first_lines ${i} first)
+  if(NOT first MATCHES "^{\"line\": ${line}, \"error\": ")
+    message(FATAL_ERROR "line ${line} is bad but answered: ${first}")
+  endif()
+endforeach()
+math(EXPR misses "${n} - 2 - ${hits}")
+if(hits LESS 100 OR misses LESS 100)
+  message(FATAL_ERROR "the rays should both hit and miss: ${hits} hits, ${misses} misses")
+endif()
+message(STATUS "intersect_batches: ${hits} hits and ${misses} misses agree with --all")
