@@ -202,29 +202,31 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
   }
   kernel_lanes(queries, lane, m, l);
   // Every ray's answer, written once, in order: the next kernel lane's, or for a certainly-TIR
-  // ray the TIR answer (selected, not branched on: a third of random rays are TIR). j stays a
-  // lane the kernel wrote, so that nothing uninitialised is read even where it is not used.
+  // ray the TIR answer (written as selects, as a third of random rays are TIR; GCC 12 still
+  // branches on `sure` in the AVX-512 clone, but writing every TIR answer first and the kernel
+  // lanes over them measured slower). j stays a lane the kernel wrote, so that nothing
+  // uninitialised is read even where it is not used.
   if (m == 0) {
     for (std::size_t i = 0; i < count; ++i) {
       out[i] = {Crossing::total_internal_reflection, {0.0, 0.0, 0.0}, 0.0, eta[i]};
       certified[i] = true;
     }
-  } else {
-    std::size_t k = 0;
-    bool all_certified = true;
-    for (std::size_t i = 0; i < count; ++i) {
-      const bool sure = sure_tir[i] != 0;
-      const std::size_t j = std::min(k, m - 1);
-      out[i].crossing = sure || l.tir[j] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-      out[i].direction = {sure ? 0.0 : l.tx[j], sure ? 0.0 : l.ty[j], sure ? 0.0 : l.tz[j]};
-      out[i].cos_t = sure ? 0.0 : l.ct[j];
-      out[i].eta = eta[i];
-      certified[i] = sure || l.ok[j] != 0;
-      all_certified &= certified[i];
-      k += sure ? 0 : 1;
-    }
-    if (all_certified) return;  // the common case: no second pass to look for
+    return;  // every ray certainly TIR: nothing declined
   }
+  std::size_t next_lane = 0;
+  bool all_certified = true;
+  for (std::size_t i = 0; i < count; ++i) {
+    const bool sure = sure_tir[i] != 0;
+    const std::size_t j = std::min(next_lane, m - 1);
+    out[i].crossing = sure || l.tir[j] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].direction = {sure ? 0.0 : l.tx[j], sure ? 0.0 : l.ty[j], sure ? 0.0 : l.tz[j]};
+    out[i].cos_t = sure ? 0.0 : l.ct[j];
+    out[i].eta = eta[i];
+    certified[i] = sure || l.ok[j] != 0;
+    all_certified &= certified[i];
+    next_lane += sure ? 0 : 1;
+  }
+  if (all_certified) return;  // the common case: no second pass to look for
   // The second pass, for declined lanes out of range (none, in the common case): lane k is a
   // rescaled copy of ray lane[k].
   m = 0;
