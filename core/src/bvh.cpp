@@ -560,6 +560,21 @@ template <class LeafFaceT>
     }
 }
 
+// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, 32 at
+// a time, by the certified test's own edge filter: detail::faces_maybe_crossed) until visit
+// returns true; returns whether it did.
+template <class LeafFaceT, class Visit>
+[[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, const LeafFaceT* faces, std::uint32_t count,
+                                              const Vec3d* vertices, Visit&& visit) {
+  std::uint32_t maybe = 0;
+  for (std::uint32_t f = 0; f < count; ++f) {
+    if (f % 32 == 0)
+      maybe = detail::faces_maybe_crossed(ray, vertices, faces + f, std::min<std::uint32_t>(32, count - f));
+    if (((maybe >> (f % 32)) & 1) != 0 && visit(faces[f])) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_bound], near to far;
@@ -577,8 +592,7 @@ void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
     if (e.t_enter > t_bound) continue;  // t_bound shrank since it was pushed
     if (e.count > 0) {
       prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
-      for (std::uint32_t i = e.first; i < e.first + e.count; ++i)
-        if (visit(leaf_faces_[i])) return;
+      if (visit_leaf(ray, &leaf_faces_[e.first], e.count, mesh_.vertices.data(), visit)) return;
       continue;
     }
     push_children(nodes_[e.first], r, t_bound, nodes_.data(), leaf_faces_.data(), stack.data(), top);
@@ -647,15 +661,16 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
       if (!l.ray) continue;
       if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
         const Ray& ray = *l.ray;
-        for (std::uint32_t f = l.leaf_first; f < l.leaf_first + l.leaf_count; ++f) {
-          const LeafFace& lf = leaf_faces_[f];
-          const std::optional<Hit> h = detail::intersect_without_point(ray, mesh_, lf.face, lf.v);
-          if (h && (!l.best || nearer(ray, mesh_, *h, *l.best))) {
-            l.best = h;
-            l.best_face = &lf;
-            l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
-          }
-        }
+        visit_leaf(ray, &leaf_faces_[l.leaf_first], l.leaf_count, mesh_.vertices.data(),
+                   [&](const LeafFace& lf) {
+                     const std::optional<Hit> h = detail::intersect_without_point(ray, mesh_, lf.face, lf.v);
+                     if (h && (!l.best || nearer(ray, mesh_, *h, *l.best))) {
+                       l.best = h;
+                       l.best_face = &lf;
+                       l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
+                     }
+                     return false;
+                   });
         l.leaf_count = 0;
         continue;
       }

@@ -144,10 +144,10 @@ struct Edge {
   double bound;       // |value - P| <= bound
 };
 
-// The filter of P(a, b) from the rounded differences A ≈ a - o, B ≈ b - o and their max-norms:
-// Σ|terms| <= 2 ‖A‖∞ ‖B‖∞ ‖d‖₁, so the bound 8u Σ|terms| is replaced by the cheaper 16u ‖A‖∞ ‖B‖∞ ‖d‖₁
-// (looser by at most a factor 2·3, which only makes the exact path run a little more often).
-// What the filter could not decide (rare: out of line, so that the filter inlines).
+// The sign of P(a, b): the filter of intersect_impl.hpp (edge_value, edge_bound: its bound is
+// looser than 8u Σ|terms| by at most a factor 2·3, which only makes the exact path run a little
+// more often), then what the filter could not decide (rare: out of line, so that the filter
+// inlines).
 [[gnu::noinline]] Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a,
                                   std::uint32_t ia, const Vec3d& b, std::uint32_t ib) {
   ++counters().predicate_exact;
@@ -182,9 +182,7 @@ struct Edge {
 [[gnu::always_inline]] inline Edge edge(const Vec3d& o, const Vec3d& d, double d1, const Vec3d& A,
                                         double A_max, const Vec3d& a, std::uint32_t ia, const Vec3d& B,
                                         double B_max, const Vec3d& b, std::uint32_t ib) {
-  const double value = d.x * (A.y * B.z - A.z * B.y) + d.y * (A.z * B.x - A.x * B.z) +
-                       d.z * (A.x * B.y - A.y * B.x);
-  const Estimate P{value, 16 * u * A_max * B_max * d1 + kTiny};
+  const Estimate P{detail::edge_value(d, A, B), detail::edge_bound(A_max, B_max, d1)};
   if (P.value > P.bound) [[likely]] return {1, false, P.value, P.bound};
   if (P.value < -P.bound) [[likely]] return {-1, false, P.value, P.bound};
   return edge_exact(o, d, P, a, ia, b, ib);
@@ -226,7 +224,6 @@ std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& m
   const Vec3d &o = ray.origin, &d = ray.direction;
 
   const Vec3d A = a - o, B = b - o, C = c - o;
-  auto max_norm = [](const Vec3d& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); };
   const double A_max = max_norm(A), B_max = max_norm(B), C_max = max_norm(C);
   const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
   const Edge e_ab = edge(o, d, d1, A, A_max, a, F[0], B, B_max, b, F[1]);
