@@ -16,7 +16,9 @@
 // far, and a box entered beyond the current hit's upper bound (t + t_error) is dropped. A leaf's
 // faces are copied in leaf order (corner indices and face index, 16 bytes), so that a leaf loads
 // its vertices directly rather than through a face order and the mesh's face array, and it
-// issues all its vertex loads before its first test. The traversal is bound by memory latency
+// issues all its vertex loads before its first test; its faces are then screened in one
+// branch-free pass by the certified test's own edge filter (a face two of whose edge signs it
+// certifies opposite is skipped). The traversal is bound by memory latency
 // on large meshes, so first_hits interleaves up to eight rays (a traversal step of each in turn,
 // each step prefetching what its ray needs next), and first_hit is that loop for one ray.
 // Memory: 128 bytes per node (about 0.17 nodes per face, leaves of up to 6 faces), 16 bytes per
