@@ -578,8 +578,9 @@ template <class LeafFaceT, class Visit>
 }  // namespace
 
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_bound], near to far;
-// visit(face) may lower t_bound (all crossings) or return true to stop (any hit). first_hit has
-// its own loop, first_hits below, which interleaves rays; both push and fetch alike.
+// visit(face) may return true to stop (any hit); all_crossings never stops, and neither caller
+// lowers t_bound (it stays ray.t_max). first_hit has its own loop, first_hits below, which
+// interleaves rays; both push and fetch alike.
 template <class Visit>
 void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
   if (nodes_.empty()) return;
