@@ -28,6 +28,9 @@ snell_add_library(core
 # kernel's selects without AVX-512 masks: with the default -ftrapping-math it keeps a few of
 # them as branches (a floating-point operation on the untaken side "could trap"), and the
 # AVX2 (x86-64-v3) clone of the batch loop then did not vectorise at all. Nothing reads the
-# floating-point exception flags. None of this changes a result.
+# floating-point exception flags. None of this changes a result. -fschedule-insns
+# -fsched-pressure (instruction scheduling before register allocation, which GCC leaves off on
+# x86; GCC's flags, Clang has neither) made the batch 3 % faster in alternating runs on an Ice
+# Lake Xeon, the scalar path no slower.
 set_source_files_properties(src/refraction.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fopenmp-simd")
+  "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fopenmp-simd;$<$<CXX_COMPILER_ID:GNU>:-fschedule-insns;-fsched-pressure>")

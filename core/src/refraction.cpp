@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <new>
 #include <ostream>
 #include <sstream>
@@ -149,22 +150,79 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
 // for the caller to validate and finish exactly.
 constexpr std::size_t kBlock = 256;
 
-struct Lanes {  // the kernel's answers, lane by lane
-  double tx[kBlock], ty[kBlock], tz[kBlock], ct[kBlock], tir[kBlock], ok[kBlock];
+// The kernel's answers, lane by lane, and one more lane for the output loop. The flags are 64-bit
+// integers: one vector width with the doubles, and read back without a floating-point compare.
+struct Lanes {
+  double tx[kBlock + 1], ty[kBlock + 1], tz[kBlock + 1], ct[kBlock + 1];
+  std::int64_t crossing[kBlock + 1];  ///< a Crossing: refracted or total_internal_reflection
+  std::int64_t ok[kBlock + 1];        ///< 1 when certified
 };
+constexpr std::int64_t kRefracted = static_cast<std::int64_t>(Crossing::refracted);
+constexpr std::int64_t kTir = static_cast<std::int64_t>(Crossing::total_internal_reflection);
+
+// The kernel's inputs, lane by lane, as structure-of-arrays: column[f][k] is field f (d.x, d.y,
+// d.z, n.x, n.y, n.z, n1, n2, in RefractionQuery's order) of lane k.
+struct QueryLanes {
+  double column[8][kBlock];
+};
+static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) && offsetof(RefractionQuery, n2) == 7 * sizeof(double),
+              "stage_lanes reads a query as eight consecutive doubles");
+
+// Eight doubles in one vector (GCC/Clang vector extensions: each target clone lowers the
+// shuffles below for its own instruction set; for AVX-512, one register and one instruction).
+using V8 = double __attribute__((vector_size(64)));
+
+// Lane k gets query q[index[k]]. Eight queries at a time are loaded whole (a query is one
+// 64-byte vector) and transposed by three rounds of shuffles: 8 loads and 24 shuffles per eight
+// lanes. The kernel loop reading its inputs from the queries in place took 64 loads and 56
+// shuffles per eight lanes (GCC emits no gather instructions there), on the port its arithmetic
+// needs too; staging first made the batch 2.5 % faster (alternating runs, Ice Lake).
+[[gnu::always_inline]] inline void stage_lanes(const RefractionQuery* q, const std::size_t* index, std::size_t m,
+                                              QueryLanes& s) {
+  std::size_t k = 0;
+  for (; k + 8 <= m; k += 8) {
+    V8 r[8];
+    for (int j = 0; j < 8; ++j) std::memcpy(&r[j], &q[index[k + j]], sizeof(V8));
+    V8 a[8], b[8];
+    for (int j = 0; j < 8; j += 2) {  // pairs of rays: fields 0 2 4 6, and 1 3 5 7
+      a[j] = __builtin_shufflevector(r[j], r[j + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+      a[j + 1] = __builtin_shufflevector(r[j], r[j + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+    }
+    for (int j = 0; j < 8; j += 4) {  // quads: fields 0 4 and 2 6 (from a[j]), 1 5 and 3 7
+      for (int h = 0; h < 2; ++h) {
+        b[j + h] = __builtin_shufflevector(a[j + h], a[j + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        b[j + h + 2] = __builtin_shufflevector(a[j + h], a[j + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+      }
+    }
+    // b[f] (f < 4) holds field f of rays 0-3, then field f + 4 of rays 0-3; b[f + 4] the same
+    // for rays 4-7.
+    for (int f = 0; f < 4; ++f) {
+      const V8 low = __builtin_shufflevector(b[f], b[f + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+      const V8 high = __builtin_shufflevector(b[f], b[f + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+      std::memcpy(&s.column[f][k], &low, sizeof(V8));
+      std::memcpy(&s.column[f + 4][k], &high, sizeof(V8));
+    }
+  }
+  for (; k < m; ++k) {
+    const RefractionQuery& x = q[index[k]];
+    const double fields[8] = {x.d.x, x.d.y, x.d.z, x.n.x, x.n.y, x.n.z, x.n1, x.n2};
+    for (int f = 0; f < 8; ++f) s.column[f][k] = fields[f];
+  }
+}
 
 // The vector loop, inlined into each clone of refract_block: lane k is the query q[index[k]],
-// read in place (gathered): staging the inputs as structure-of-arrays first cost more than the
-// gathers do (perf: a fifth of the batch in the staging loop).
+// staged first (stage_lanes).
 [[gnu::always_inline]] inline void kernel_lanes(const RefractionQuery* q, const std::size_t* index,
                                                std::size_t m, Lanes& l) {
+  QueryLanes s;
+  stage_lanes(q, index, m, s);
+  const auto& c = s.column;
 #pragma omp simd
   for (std::size_t k = 0; k < m; ++k) {
-    const RefractionQuery& x = q[index[k]];
-    const kernel::Result r =
-        kernel::kernel<want_refraction>(x.d.x, x.d.y, x.d.z, x.n.x, x.n.y, x.n.z, x.n1, x.n2);
+    const kernel::Result r = kernel::kernel<want_refraction>(c[0][k], c[1][k], c[2][k], c[3][k], c[4][k],
+                                                             c[5][k], c[6][k], c[7][k]);
     l.tx[k] = r.t[0], l.ty[k] = r.t[1], l.tz[k] = r.t[2], l.ct[k] = r.cos_t;
-    l.tir[k] = r.tir ? 1.0 : 0.0, l.ok[k] = r.certified ? 1.0 : 0.0;  // doubles: one vector width
+    l.crossing[k] = r.tir ? kTir : kRefracted, l.ok[k] = r.certified ? 1 : 0;
   }
 }
 
@@ -173,7 +231,7 @@ struct Lanes {  // the kernel's answers, lane by lane
                                               Refraction<double>* out, bool* certified) {
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t i = lane[k];
-    out[i].crossing = l.tir[k] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
+    out[i].crossing = static_cast<Crossing>(l.crossing[k]);
     out[i].direction = {l.tx[k], l.ty[k], l.tz[k]};
     out[i].cos_t = l.ct[k];
     certified[i] = l.ok[k] != 0;
@@ -184,47 +242,41 @@ struct Lanes {  // the kernel's answers, lane by lane
 void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
   // The filter, and η, vectorised straight from the queries. A ray certainly TIR gets the TIR
-  // answer (TIR, zero direction and cos θt: what the kernel and the exact fallback would return
-  // for it); the others, listed in order without a branch, go through the kernel loop.
-  double sure_tir[kBlock], eta[kBlock];
+  // answer below; the others, listed in order without a branch, go through the kernel loop.
+  std::int64_t sure_tir[kBlock];  // 1 when certainly TIR
+  double eta[kBlock];
 #pragma omp simd
   for (std::size_t i = 0; i < count; ++i) {
     const RefractionQuery& q = queries[i];
-    sure_tir[i] = kernel::certainly_tir(q.d.x, q.d.y, q.d.z, q.n.x, q.n.y, q.n.z, q.n1, q.n2)
-                      ? 1.0 : 0.0;
+    sure_tir[i] = kernel::certainly_tir(q.d.x, q.d.y, q.d.z, q.n.x, q.n.y, q.n.z, q.n1, q.n2) ? 1 : 0;
     eta[i] = q.n1 / q.n2;
   }
   Lanes l;
   std::size_t lane[kBlock], m = 0;  // lane k is ray lane[k]: the rays not certainly TIR, in order
   for (std::size_t i = 0; i < count; ++i) {
     lane[m] = i;
-    m += sure_tir[i] == 0 ? 1 : 0;
+    m += static_cast<std::size_t>(1 - sure_tir[i]);
   }
   kernel_lanes(queries, lane, m, l);
   // Every ray's answer, written once, in order: the next kernel lane's, or for a certainly-TIR
-  // ray the TIR answer (written as selects, as a third of random rays are TIR; GCC 12 still
-  // branches on `sure` in the AVX-512 clone, but writing every TIR answer first and the kernel
-  // lanes over them measured slower). j stays a lane the kernel wrote, so that nothing
-  // uninitialised is read even where it is not used.
-  if (m == 0) {
-    for (std::size_t i = 0; i < count; ++i) {
-      out[i] = {Crossing::total_internal_reflection, {0.0, 0.0, 0.0}, 0.0, eta[i]};
-      certified[i] = true;
-    }
-    return;  // every ray certainly TIR: nothing declined
-  }
+  // ray the TIR answer, which lane m holds (what the kernel and the exact fallback would return
+  // for it: TIR, zero direction and cos θt), so that choosing the lane is the only select and no
+  // ray needs a case of its own (nor a block with no kernel lane at all).
+  l.tx[m] = l.ty[m] = l.tz[m] = l.ct[m] = 0.0, l.crossing[m] = kTir, l.ok[m] = 1;
   std::size_t next_lane = 0;
   bool all_certified = true;
   for (std::size_t i = 0; i < count; ++i) {
-    const bool sure = sure_tir[i] != 0;
-    const std::size_t j = std::min(next_lane, m - 1);
-    out[i].crossing = sure || l.tir[j] != 0 ? Crossing::total_internal_reflection : Crossing::refracted;
-    out[i].direction = {sure ? 0.0 : l.tx[j], sure ? 0.0 : l.ty[j], sure ? 0.0 : l.tz[j]};
-    out[i].cos_t = sure ? 0.0 : l.ct[j];
+    // j = sure ? m : next_lane, as arithmetic: GCC 12 compiles the select into a branch on
+    // `sure`, which is random (a third of random rays are certainly TIR).
+    const auto sure = static_cast<std::size_t>(sure_tir[i]);
+    const std::size_t j = next_lane + sure * (m - next_lane);
+    out[i].crossing = static_cast<Crossing>(l.crossing[j]);
+    out[i].direction = {l.tx[j], l.ty[j], l.tz[j]};
+    out[i].cos_t = l.ct[j];
     out[i].eta = eta[i];
-    certified[i] = sure || l.ok[j] != 0;
+    certified[i] = l.ok[j] != 0;
     all_certified &= certified[i];
-    next_lane += sure ? 0 : 1;
+    next_lane += 1 - sure;
   }
   if (all_certified) return;  // the common case: no second pass to look for
   // The second pass, for declined lanes out of range (none, in the common case): lane k is a

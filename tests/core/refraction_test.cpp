@@ -449,10 +449,15 @@ TEST(RefractionBadInput, ZeroNanInfiniteVectorsAndBadIndicesThrowNamingTheArgume
 
 TEST(RefractionBatch, BitIdenticalToTheScalarFormOnTheOracleAndRandomRays) {
   // The oracle's cases include lanes the vector kernel must hand back: vectors of length 1e±150
-  // (rescaled), exactly critical inputs (exact fallback). Odd total size: a partial last block.
+  // (rescaled), exactly critical inputs (exact fallback). Then 600 rays the filter finds certainly
+  // TIR (whole blocks of 256 with no kernel lane) and 7 refracted ones (fewer than the 8 lanes
+  // the kernel's inputs are staged by). Odd total size: a partial last block.
   std::vector<snell::RefractionQuery> queries;
   for (const auto& c : oracle()) queries.push_back({c.d, c.n, c.n1, c.n2});
   for (const auto& c : random_cases(20001, 99)) queries.push_back({c.d, c.n, c.n1, c.n2});
+  while (queries.size() % 256 != 0) queries.push_back({{0.9, 0, -0.1}, {0, 0, 1}, 1.5, 1.0});
+  for (int i = 0; i < 600; ++i) queries.push_back({{0.9, 0.01 * i, -0.1}, {0, 0, 1}, 1.5, 1.0});
+  for (int i = 0; i < 7; ++i) queries.push_back({{0.1, 0.01 * i, -0.9}, {0, 0, 1}, 1.5, 1.0});
   std::vector<snell::Refraction<double>> out(queries.size());
   const auto before = snell::exactness_counters();
   snell::refract(queries, out);
