@@ -142,12 +142,12 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
 }
 
 // Tier 1 for a block of rays: the kernel loop vectorises over the rays (each lane is the scalar
-// kernel, bit for bit), reading them in place. Lanes a plain-double filter finds certainly TIR
-// are finished without it. Lanes the kernel declines for range (see
+// kernel, bit for bit), on inputs staged as structure-of-arrays. Lanes a plain-double filter
+// finds certainly TIR are finished without it. Lanes the kernel declines for range (see
 // kernel::in_range) are rescaled by powers of two as fast_path() does (exact: T and cos θt
 // do not change) and run again, together, through the same loop. Lanes still declined — among
 // them every invalid query: the filter and the kernel certify none — are marked in `certified`
-// for the caller to validate and finish exactly.
+// for the caller to validate and finish exactly; refract_block returns true when there are none.
 constexpr std::size_t kBlock = 256;
 
 // The kernel's answers, lane by lane, and one more lane for the output loop. The flags are 64-bit
@@ -239,7 +239,7 @@ using V8 = double __attribute__((vector_size(64)));
 }
 
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
-void refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
+bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
   // The filter, and η, vectorised straight from the queries. A ray certainly TIR gets the TIR
   // answer below; the others, listed in order without a branch, go through the kernel loop.
@@ -264,7 +264,6 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
   // ray needs a case of its own (nor a block with no kernel lane at all).
   l.tx[m] = l.ty[m] = l.tz[m] = l.ct[m] = 0.0, l.crossing[m] = kTir, l.ok[m] = 1;
   std::size_t next_lane = 0;
-  bool all_certified = true;
   for (std::size_t i = 0; i < count; ++i) {
     // j = sure ? m : next_lane, as arithmetic: GCC 12 compiles the select into a branch on
     // `sure`, which is random (a third of random rays are certainly TIR).
@@ -274,11 +273,19 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     out[i].direction = {l.tx[j], l.ty[j], l.tz[j]};
     out[i].cos_t = l.ct[j];
     out[i].eta = eta[i];
-    certified[i] = l.ok[j] != 0;
-    all_certified &= certified[i];
     next_lane += 1 - sure;
   }
-  if (all_certified) return;  // the common case: no second pass to look for
+  std::int64_t all_ok = 1;
+#pragma omp simd reduction(& : all_ok)
+  for (std::size_t k = 0; k < m; ++k) all_ok &= l.ok[k];
+  if (all_ok != 0) return true;  // the common case: nothing declined, no second pass
+  // Some lane was declined (rare): mark which rays, then look for a second pass.
+  next_lane = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const bool sure = sure_tir[i] != 0;
+    certified[i] = sure || l.ok[next_lane] != 0;
+    next_lane += sure ? 0 : 1;
+  }
   // The second pass, for declined lanes out of range (none, in the common case): lane k is a
   // rescaled copy of ray lane[k].
   m = 0;
@@ -287,7 +294,7 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     lane[m] = i;
     m += !certified[i] && !kernel_in_range(q.d, q.n, q.n1, q.n2) ? 1 : 0;
   }
-  if (m == 0) return;
+  if (m == 0) return false;
   union Copies {  // not initialised: only the copies made below are read
     RefractionQuery q[kBlock];
     Copies() {}
@@ -304,9 +311,10 @@ void refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     same[kept] = kept;
     lane[kept++] = lane[k];
   }
-  if (kept == 0) return;
+  if (kept == 0) return false;
   kernel_lanes(scaled.q, same, kept, l);
   store_lanes(l, lane, kept, out, certified);
+  return false;
 }
 
 }  // namespace
@@ -351,8 +359,11 @@ void refract(std::span<const RefractionQuery> queries, std::span<Refraction<doub
   bool certified[detail::kBlock];
   for (std::size_t start = 0; start < queries.size(); start += detail::kBlock) {
     const std::size_t count = std::min(detail::kBlock, queries.size() - start);
-    detail::refract_block(queries.data() + start, count, out.data() + start, certified);
     std::size_t declined = 0;
+    if (detail::refract_block(queries.data() + start, count, out.data() + start, certified)) {
+      counters.fast += count;  // the common case: every lane certified, nothing to look for
+      continue;
+    }
     for (std::size_t i = 0; i < count; ++i) {
       if (certified[i]) continue;
       // A declined lane: refract_block ran it exactly as the scalar fast path would (rescaled
