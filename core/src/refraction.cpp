@@ -149,6 +149,7 @@ Interaction<double> certified(const Vec3d& d, const Vec3d& n, double n1, double 
 // them every invalid query: the filter and the kernel certify none — are marked in `certified`
 // for the caller to validate and finish exactly; refract_block returns true when there are none.
 constexpr std::size_t kBlock = 256;
+static_assert(kBlock % 8 == 0, "the kernel loop pads its lanes to whole vectors of 8");
 
 // The kernel's answers, lane by lane, and one more lane for the output loop. The flags are 64-bit
 // integers: one vector width with the doubles, and read back without a floating-point compare.
@@ -216,9 +217,14 @@ using V8 = double __attribute__((vector_size(64)));
                                                std::size_t m, Lanes& l) {
   QueryLanes s;
   stage_lanes(q, index, m, s);
+  // Padded to whole vectors with copies of the last lane (their answers are not read): the
+  // vector loop then has no remainder, which GCC runs as scalar code.
+  const std::size_t whole = (m + 7) / 8 * 8;
+  for (std::size_t k = m; k < whole; ++k)
+    for (int f = 0; f < 8; ++f) s.column[f][k] = s.column[f][m - 1];
   const auto& c = s.column;
 #pragma omp simd
-  for (std::size_t k = 0; k < m; ++k) {
+  for (std::size_t k = 0; k < whole; ++k) {
     const kernel::Result r = kernel::kernel<want_refraction>(c[0][k], c[1][k], c[2][k], c[3][k], c[4][k],
                                                              c[5][k], c[6][k], c[7][k]);
     l.tx[k] = r.t[0], l.ty[k] = r.t[1], l.tz[k] = r.t[2], l.ct[k] = r.cos_t;
