@@ -577,20 +577,20 @@ template <class LeafFaceT, class Visit>
 
 }  // namespace
 
-// Visits the faces of every leaf whose box the ray may meet in (t_min, t_bound], near to far;
-// visit(face) may return true to stop (any hit); all_crossings never stops, and neither caller
-// lowers t_bound (it stays ray.t_max). first_hit has its own loop, first_hits below, which
-// interleaves rays; both push and fetch alike.
+// Visits the faces of every leaf whose box the ray may meet in (t_min, t_max], near to far;
+// visit(face) may return true to stop (any hit); all_crossings never stops. first_hit has its
+// own loop, trace_first_hits below, which interleaves rays and lowers its bound as hits are
+// found; both push and fetch alike.
 template <class Visit>
-void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
+void Bvh::traverse(const Ray& ray, Visit&& visit) const {
   if (nodes_.empty()) return;
+  const double t_bound = ray.t_max;
   const SlabRay r = slab_ray(ray, anchor_);
   std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
   stack[top++] = {0, 0, ray.t_min};
   while (top > 0) {
     const Entry e = stack[--top];
-    if (e.t_enter > t_bound) continue;  // t_bound shrank since it was pushed
     if (e.count > 0) {
       prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
       if (visit_leaf(ray, &leaf_faces_[e.first], e.count, mesh_.vertices.data(), visit)) return;
@@ -603,7 +603,7 @@ void Bvh::traverse(const Ray& ray, double& t_bound, Visit&& visit) const {
 std::optional<Hit> Bvh::first_hit(const Ray& ray) const {
   check_ray(ray, "first_hit");
   std::optional<Hit> hit;
-  trace_first_hits(std::span<const Ray>(&ray, 1), std::span<std::optional<Hit>>(&hit, 1));
+  trace_first_hits<1>(std::span<const Ray>(&ray, 1), std::span<std::optional<Hit>>(&hit, 1));
   return hit;
 }
 
@@ -613,21 +613,22 @@ void Bvh::first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hi
                        std::to_string(hits.size()) + " hits");
   for (std::size_t i = 0; i < rays.size(); ++i)
     check_ray(rays[i], "first_hits", static_cast<std::ptrdiff_t>(i));
-  trace_first_hits(rays, hits);
+  trace_first_hits<8>(rays, hits);
 }
 
-// Up to kLanes rays are traversed together, one step of each in turn: a step pops one node and
+// Up to kLanes rays are traversed together (first_hits: 8; first_hit: 1, so that one ray's call
+// does not reserve eight rays' stacks, ~38 KB), one step of each in turn: a step pops one node and
 // pushes its children (prefetching them), or reads one leaf's face copies and prefetches their
 // vertices, or tests those faces. Between a ray's prefetch and its use, the other rays' steps
 // run, so one ray's cache misses overlap the others' work instead of stalling the core. Each ray
 // keeps its own stack, bound and best hit; a finished ray's lane takes the next ray. The answers
 // are those of the plain loop: the pruning is the same and the nearest hit is decided exactly.
+template <std::size_t kLanes>
 void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
   if (nodes_.empty()) {
     std::fill(hits.begin(), hits.end(), std::nullopt);
     return;
   }
-  constexpr std::size_t kLanes = 8;
   struct Lane {
     const Ray* ray;
     std::optional<Hit>* out;
@@ -654,6 +655,7 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
     l.top = 0;
     l.stack[l.top++] = {0, 0, ray.t_min};
   };
+  for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
   std::size_t live = n_lanes;
   while (live > 0) {
@@ -705,8 +707,7 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
 bool Bvh::any_hit(const Ray& ray) const {
   check_ray(ray, "any_hit");
   bool found = false;
-  double t_bound = ray.t_max;
-  traverse(ray, t_bound, [&](const LeafFace& f) {
+  traverse(ray, [&](const LeafFace& f) {
     found = detail::intersect_without_point(ray, mesh_, f.face, f.v).has_value();
     return found;
   });
@@ -716,8 +717,7 @@ bool Bvh::any_hit(const Ray& ray) const {
 std::vector<Hit> Bvh::all_crossings(const Ray& ray) const {
   check_ray(ray, "all_crossings");
   std::vector<Hit> hits;
-  double t_bound = ray.t_max;
-  traverse(ray, t_bound, [&](const LeafFace& f) {
+  traverse(ray, [&](const LeafFace& f) {
     if (auto h = detail::intersect_without_point(ray, mesh_, f.face, f.v)) hits.push_back(*h);
     return false;
   });

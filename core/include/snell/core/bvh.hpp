@@ -91,7 +91,8 @@ class Bvh {
   static_assert(sizeof(LeafFace) == 16);
 
   template <class Visit>
-  void traverse(const Ray& ray, double& t_bound, Visit&& visit) const;
+  void traverse(const Ray& ray, Visit&& visit) const;
+  template <std::size_t kLanes>
   void trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
 
   TriangleMesh mesh_;
