@@ -410,6 +410,23 @@ TEST_F(MeshIo, PlyVersionOtherThanOneZero) {
   expect_message(read_error(ply), ply, "line 2: expected PLY version 1.0 after the format, got ')1.0'");
 }
 
+// Found by fuzz_mesh_ply: an element name holding a NUL and vertical tabs made OpenMesh read a
+// word as the element's count and loop until memory ran out. A header is ASCII text.
+TEST_F(MeshIo, PlyHeaderWithControlCharactersOrNonAsciiBytes) {
+  const std::string header_rest = "property float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  const char with_nul[] = "ply\nformat ascii 1.0\nelement vertex 3\nelement f\0\v\v 5\n";
+  const std::string nul = write("nul.ply", std::string(with_nul, sizeof with_nul - 1) +
+                                               "property list uchar int vertex_indices\n" + header_rest);
+  expect_message(read_error(nul), nul, "line 4: byte 0x00 at column 10: a PLY header holds ASCII text only");
+  const std::string high = write("high.ply", "ply\nformat ascii 1.0\nelement vert\xc3\xa9x 3\n" + header_rest);
+  expect_message(read_error(high), high, "line 3: byte 0xC3 at column 13: a PLY header holds ASCII text only");
+  // A comment may be UTF-8 (tools write their names there), but not a control character.
+  const std::string comment = write("comment.ply", "ply\nformat ascii 1.0\ncomment made in Zürich\nelement vertex 3\n" + header_rest);
+  EXPECT_EQ(snell::read_mesh(comment).vertices.size(), 3u);
+  const std::string bell = write("bell.ply", "ply\nformat ascii 1.0\ncomment \a\nelement vertex 3\n" + header_rest);
+  expect_message(read_error(bell), bell, "line 3: byte 0x07 at column 9: a PLY header holds ASCII text only");
+}
+
 TEST_F(MeshIo, NonFiniteCoordinate) {
   const std::string obj = write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 1\nf 1 2 3\n");
   expect_message(read_error(obj), obj, "vertex 3 has a non-finite coordinate");

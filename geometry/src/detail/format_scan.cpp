@@ -11,6 +11,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -261,7 +262,23 @@ ScanResult scan_ply(std::string_view data) {
   std::vector<PlyElement> elements;
   while (lines.next(line)) {
     const auto tok = split(line);
-    if (tok.empty() || tok[0] == "comment" || tok[0] == "obj_info") continue;
+    // A header is ASCII text. OpenMesh splits it at every character isspace() knows (vertical
+    // tab and form feed too) and keeps a NUL inside a word, so a name holding such bytes made it
+    // read a word where it expected a number, and loop on the failed stream until memory ran
+    // out (found by fuzz_mesh_ply). Control characters other than tab are refused on every
+    // line, bytes beyond ASCII outside comments.
+    const bool free_text = !tok.empty() && (tok[0] == "comment" || tok[0] == "obj_info");
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const auto byte = static_cast<unsigned char>(line[i]);
+      const bool separator = byte == '\t' || byte == '\r';  // as split() reads them
+      if ((byte < 0x20 && !separator) || byte == 0x7f || (byte >= 0x80 && !free_text)) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(byte));
+        fail(at_line(lines.number()) + "byte " + hex + " at column " + std::to_string(i + 1) +
+             ": a PLY header holds ASCII text only");
+      }
+    }
+    if (tok.empty() || free_text) continue;
     if (tok[0] == "end_header") {
       have_end = true;
       break;
