@@ -427,6 +427,17 @@ TEST_F(MeshIo, PlyHeaderWithControlCharactersOrNonAsciiBytes) {
   expect_message(read_error(bell), bell, "line 3: byte 0x07 at column 9: a PLY header holds ASCII text only");
 }
 
+// Found by fuzz_mesh_ply: an element with a huge count and no properties needs no bytes, so the
+// byte check let it through, and walking its records ran for ever.
+TEST_F(MeshIo, PlyElementWithRecordsButNoProperties) {
+  const std::string ply = write("no_properties.ply",
+                                "ply\nformat ascii 1.0\nelement verteQ 87777777777777770\nelement vertex 3\n"
+                                "property float x\nproperty float y\nproperty float z\nend_header\n"
+                                "0 0 0\n1 0 0\n0 1 0\n");
+  expect_message(read_error(ply), ply,
+                 "the header's element 'verteQ' claims 87777777777777770 records but has no properties");
+}
+
 TEST_F(MeshIo, NonFiniteCoordinate) {
   const std::string obj = write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 1\nf 1 2 3\n");
   expect_message(read_error(obj), obj, "vertex 3 has a non-finite coordinate");

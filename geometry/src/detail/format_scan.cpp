@@ -322,6 +322,14 @@ ScanResult scan_ply(std::string_view data) {
   }
   if (!have_end) fail("the header has no 'end_header' line within its first 1 MiB");
   if (!have_format) fail("the header has no 'format' line");
+  // Records of no properties take no bytes, so the byte need below cannot bound their count, and
+  // walking 10^17 of them ran for ever (found by fuzz_mesh_ply). Nothing is ever stored in them.
+  for (const PlyElement& e : elements) {
+    if (e.count > 0 && e.properties.empty()) {
+      fail("the header's element " + quoted(e.name) + " claims " + std::to_string(e.count) +
+           " records but has no properties");
+    }
+  }
   const std::size_t body_offset = lines.offset();
   const std::string_view body = data.substr(body_offset);
 
