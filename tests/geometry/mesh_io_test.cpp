@@ -438,6 +438,20 @@ TEST_F(MeshIo, PlyElementWithRecordsButNoProperties) {
                  "the header's element 'verteQ' claims 87777777777777770 records but has no properties");
 }
 
+// Found by fuzz_mesh_ply (ASan): with two vertex elements the scan read one's coordinate
+// positions in the other's properties.
+TEST_F(MeshIo, PlyWithTwoVertexOrFaceElements) {
+  const std::string props = "property double x\nproperty double y\nproperty double z\n";
+  const std::string vertices = write("two_vertex.ply", "ply\nformat ascii 1.0\nelement vertex 0\nelement vertex 3\n" +
+                                                           props + "end_header\n0 0 0\n1 0 0\n0 1 0\n");
+  expect_message(read_error(vertices), vertices, "line 4: a second 'vertex' element (a header declares one)");
+  const std::string faces = write("two_face.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + props +
+                                                      "element face 0\nproperty list uchar int vertex_indices\n"
+                                                      "element face 0\nproperty list uchar int vertex_indices\n"
+                                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n");
+  expect_message(read_error(faces), faces, "line 9: a second 'face' element (a header declares one)");
+}
+
 TEST_F(MeshIo, NonFiniteCoordinate) {
   const std::string obj = write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 1\nf 1 2 3\n");
   expect_message(read_error(obj), obj, "vertex 3 has a non-finite coordinate");

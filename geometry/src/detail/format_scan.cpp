@@ -302,6 +302,16 @@ ScanResult scan_ply(std::string_view data) {
         fail(at_line(lines.number()) + "malformed element line " + quoted(line));
       }
       e.name = std::string(tok[1]);
+      // The vertices and the faces are one element each: a second one made the scan take the
+      // coordinates' positions from one and the records from the other, past the end of its
+      // properties (found by fuzz_mesh_ply, ASan).
+      if (e.name == "vertex" || e.name == "face") {
+        for (const PlyElement& earlier : elements) {
+          if (earlier.name == e.name) {
+            fail(at_line(lines.number()) + "a second '" + e.name + "' element (a header declares one)");
+          }
+        }
+      }
       elements.push_back(std::move(e));
     } else if (tok[0] == "property") {
       if (elements.empty()) fail(at_line(lines.number()) + "a property before any element");
