@@ -265,8 +265,8 @@ ScanResult scan_ply(std::string_view data) {
     // A header is ASCII text. OpenMesh splits it at every character isspace() knows (vertical
     // tab and form feed too) and keeps a NUL inside a word, so a name holding such bytes made it
     // read a word where it expected a number, and loop on the failed stream until memory ran
-    // out (found by fuzz_mesh_ply). Control characters other than tab are refused on every
-    // line, bytes beyond ASCII outside comments.
+    // out (found by fuzz_mesh_ply). Control characters other than the separators split() knows
+    // (tab, carriage return) are refused on every line, bytes beyond ASCII outside comments.
     const bool free_text = !tok.empty() && (tok[0] == "comment" || tok[0] == "obj_info");
     for (std::size_t i = 0; i < line.size(); ++i) {
       const auto byte = static_cast<unsigned char>(line[i]);
