@@ -169,39 +169,39 @@ struct QueryLanes {
 static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) && offsetof(RefractionQuery, n2) == 7 * sizeof(double),
               "stage_lanes reads a query as eight consecutive doubles");
 
-// Eight doubles in one vector (GCC/Clang vector extensions: each target clone lowers the
-// shuffles below for its own instruction set; for AVX-512, one register and one instruction).
-using V8 = double __attribute__((vector_size(64)));
+// Two and four doubles in one vector (GCC/Clang vector extensions: each target clone lowers the
+// shuffles below for its own instruction set).
+using V2 = double __attribute__((vector_size(16)));
+using V4 = double __attribute__((vector_size(32)));
 
-// Lane k gets query q[index[k]]. Eight queries at a time are loaded whole (a query is one
-// 64-byte vector) and transposed by three rounds of shuffles: 8 loads and 24 shuffles per eight
-// lanes. The kernel loop reading its inputs from the queries in place took 64 loads and 56
-// shuffles per eight lanes (GCC emits no gather instructions there), on the port its arithmetic
-// needs too; staging first made the batch 2.5 % faster (alternating runs, Ice Lake).
+// Lane k gets query q[index[k]]. Four lanes at a time: for each pair of fields, the pair of
+// four queries is loaded as two vectors of two halves (a half from memory into the upper lane
+// is one vinsertf128) and interleaved by two shuffles into the two columns: per four lanes, 16
+// half-vector loads, 8 shuffles and 8 stores. The kernel loop reading its inputs from the queries
+// in place took 64 loads and 56 shuffles per eight lanes on AVX-512 (GCC emits no gathers
+// there), on the port its arithmetic needs too. A first form, whole 64-byte queries transposed
+// 8 × 8 by 24 shuffles, suited AVX-512 but GCC lowered it for AVX2 into scalar moves through the
+// stack (a third of the batch's time on a Zen 3 EPYC).
 [[gnu::always_inline]] inline void stage_lanes(const RefractionQuery* q, const std::size_t* index, std::size_t m,
                                               QueryLanes& s) {
   std::size_t k = 0;
-  for (; k + 8 <= m; k += 8) {
-    V8 r[8];
-    for (int j = 0; j < 8; ++j) std::memcpy(&r[j], &q[index[k + j]], sizeof(V8));
-    V8 a[8], b[8];
-    for (int j = 0; j < 8; j += 2) {  // pairs of rays: fields 0 2 4 6, and 1 3 5 7
-      a[j] = __builtin_shufflevector(r[j], r[j + 1], 0, 8, 2, 10, 4, 12, 6, 14);
-      a[j + 1] = __builtin_shufflevector(r[j], r[j + 1], 1, 9, 3, 11, 5, 13, 7, 15);
-    }
-    for (int j = 0; j < 8; j += 4) {  // quads: fields 0 4 and 2 6 (from a[j]), 1 5 and 3 7
-      for (int h = 0; h < 2; ++h) {
-        b[j + h] = __builtin_shufflevector(a[j + h], a[j + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-        b[j + h + 2] = __builtin_shufflevector(a[j + h], a[j + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-      }
-    }
-    // b[f] (f < 4) holds field f of rays 0-3, then field f + 4 of rays 0-3; b[f + 4] the same
-    // for rays 4-7.
-    for (int f = 0; f < 4; ++f) {
-      const V8 low = __builtin_shufflevector(b[f], b[f + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-      const V8 high = __builtin_shufflevector(b[f], b[f + 4], 4, 5, 6, 7, 12, 13, 14, 15);
-      std::memcpy(&s.column[f][k], &low, sizeof(V8));
-      std::memcpy(&s.column[f + 4][k], &high, sizeof(V8));
+  for (; k + 4 <= m; k += 4) {
+    const auto* r0 = reinterpret_cast<const char*>(&q[index[k]]);
+    const auto* r1 = reinterpret_cast<const char*>(&q[index[k + 1]]);
+    const auto* r2 = reinterpret_cast<const char*>(&q[index[k + 2]]);
+    const auto* r3 = reinterpret_cast<const char*>(&q[index[k + 3]]);
+    for (int f = 0; f < 8; f += 2) {  // fields f and f + 1
+      V2 h0, h1, h2, h3;
+      std::memcpy(&h0, r0 + f * sizeof(double), sizeof(V2));
+      std::memcpy(&h1, r1 + f * sizeof(double), sizeof(V2));
+      std::memcpy(&h2, r2 + f * sizeof(double), sizeof(V2));
+      std::memcpy(&h3, r3 + f * sizeof(double), sizeof(V2));
+      const V4 a02 = __builtin_shufflevector(h0, h2, 0, 1, 2, 3);  // rays 0 and 2
+      const V4 a13 = __builtin_shufflevector(h1, h3, 0, 1, 2, 3);  // rays 1 and 3
+      const V4 first = __builtin_shufflevector(a02, a13, 0, 4, 2, 6);   // field f of rays 0-3
+      const V4 second = __builtin_shufflevector(a02, a13, 1, 5, 3, 7);  // field f + 1
+      std::memcpy(&s.column[f][k], &first, sizeof(V4));
+      std::memcpy(&s.column[f + 1][k], &second, sizeof(V4));
     }
   }
   for (; k < m; ++k) {
@@ -212,10 +212,9 @@ using V8 = double __attribute__((vector_size(64)));
 }
 
 // The vector loop, inlined into each clone of refract_block: lane k is the query q[index[k]],
-// staged first (stage_lanes).
+// staged first (stage_lanes, into s).
 [[gnu::always_inline]] inline void kernel_lanes(const RefractionQuery* q, const std::size_t* index,
-                                               std::size_t m, Lanes& l) {
-  QueryLanes s;
+                                               std::size_t m, QueryLanes& s, Lanes& l) {
   stage_lanes(q, index, m, s);
   // Padded to whole vectors with copies of the last lane (their answers are not read): the
   // vector loop then has no remainder, which GCC runs as scalar code.
@@ -244,18 +243,31 @@ using V8 = double __attribute__((vector_size(64)));
   }
 }
 
+// 0, 1, … kBlock − 1: stage_lanes' index for a whole block in order.
+constexpr struct Identity {
+  std::size_t index[kBlock];
+  constexpr Identity() : index() {
+    for (std::size_t k = 0; k < kBlock; ++k) index[k] = k;
+  }
+} kIdentity;
+
 [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
 bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction<double>* out,
                    bool* certified) {
-  // The filter, and η, vectorised straight from the queries. A ray certainly TIR gets the TIR
-  // answer below; the others, listed in order without a branch, go through the kernel loop.
+  // The filter, and η, vectorised over the block staged as structure-of-arrays (from the queries
+  // in place, GCC transposed them with twice the shuffles for AVX2: 24 % of the batch's time on
+  // a Zen 3 EPYC went to this loop). A ray certainly TIR gets the TIR answer below; the others,
+  // listed in order without a branch, are staged again (into the same buffer, now free) for the
+  // kernel loop.
+  QueryLanes s;
+  stage_lanes(queries, kIdentity.index, count, s);
   std::int64_t sure_tir[kBlock];  // 1 when certainly TIR
   double eta[kBlock];
+  const auto& c = s.column;
 #pragma omp simd
   for (std::size_t i = 0; i < count; ++i) {
-    const RefractionQuery& q = queries[i];
-    sure_tir[i] = kernel::certainly_tir(q.d.x, q.d.y, q.d.z, q.n.x, q.n.y, q.n.z, q.n1, q.n2) ? 1 : 0;
-    eta[i] = q.n1 / q.n2;
+    sure_tir[i] = kernel::certainly_tir(c[0][i], c[1][i], c[2][i], c[3][i], c[4][i], c[5][i], c[6][i], c[7][i]) ? 1 : 0;
+    eta[i] = c[6][i] / c[7][i];
   }
   Lanes l;
   std::size_t lane[kBlock], m = 0;  // lane k is ray lane[k]: the rays not certainly TIR, in order
@@ -263,7 +275,7 @@ bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     lane[m] = i;
     m += static_cast<std::size_t>(1 - sure_tir[i]);
   }
-  kernel_lanes(queries, lane, m, l);
+  kernel_lanes(queries, lane, m, s, l);
   // Every ray's answer, written once, in order: the next kernel lane's, or for a certainly-TIR
   // ray the TIR answer, which lane m holds (what the kernel and the exact fallback would return
   // for it: TIR, zero direction and cos θt), so that choosing the lane is the only select and no
@@ -318,7 +330,7 @@ bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     lane[kept++] = lane[k];
   }
   if (kept == 0) return false;
-  kernel_lanes(scaled.q, same, kept, l);
+  kernel_lanes(scaled.q, same, kept, s, l);
   store_lanes(l, lane, kept, out, certified);
   return false;
 }

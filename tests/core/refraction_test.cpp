@@ -450,8 +450,9 @@ TEST(RefractionBadInput, ZeroNanInfiniteVectorsAndBadIndicesThrowNamingTheArgume
 TEST(RefractionBatch, BitIdenticalToTheScalarFormOnTheOracleAndRandomRays) {
   // The oracle's cases include lanes the vector kernel must hand back: vectors of length 1e±150
   // (rescaled), exactly critical inputs (exact fallback). Then 600 rays the filter finds certainly
-  // TIR (whole blocks of 256 with no kernel lane) and 7 refracted ones (fewer than the 8 lanes
-  // the kernel's inputs are staged by). Odd total size: a partial last block.
+  // TIR (whole blocks of 256 with no kernel lane) and 7 refracted ones (one group of the 4 lanes
+  // the kernel's inputs are staged by, and a tail of 3). Odd total size: a partial last block,
+  // which the filter's staging also ends with a tail.
   std::vector<snell::RefractionQuery> queries;
   for (const auto& c : oracle()) queries.push_back({c.d, c.n, c.n1, c.n2});
   for (const auto& c : random_cases(20001, 99)) queries.push_back({c.d, c.n, c.n1, c.n2});
