@@ -216,18 +216,33 @@ using V4 = double __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline void kernel_lanes(const RefractionQuery* q, const std::size_t* index,
                                                std::size_t m, QueryLanes& s, Lanes& l) {
   stage_lanes(q, index, m, s);
-  // Padded to whole vectors with copies of the last lane (their answers are not read): the
-  // vector loop then has no remainder, which GCC runs as scalar code.
+  // Padded to a multiple of 8 lanes with copies of the last lane (their answers are not read),
+  // so that each half below is whole 4-lane vectors: the vector loop then has no remainder,
+  // which GCC runs as scalar code. (With AVX-512 a half may end 4 lanes short of a whole
+  // 8-lane vector: GCC runs those as one 4-lane vector.)
   const std::size_t whole = (m + 7) / 8 * 8;
   for (std::size_t k = m; k < whole; ++k)
     for (int f = 0; f < 8; ++f) s.column[f][k] = s.column[f][m - 1];
   const auto& c = s.column;
+  const std::size_t half = whole / 2;
+  // Two vectors of lanes per iteration, one from each half: an iteration's dependency chain
+  // (dot products, K, √K, the division, the Newton steps; ~200 cycles by llvm-mca) is longer
+  // than the reorder window lets consecutive iterations overlap, so a second, independent chain
+  // in the same iteration fills the pipes. Zen 3 (AVX2): 76.6 -> 72.9 us per 4,096 random rays;
+  // four chains were slower (84.6 us: spills), and so was a lambda for the lane (GCC then did
+  // not vectorise). On AVX-512 two chains measured 70.5 against 69.6 (Ice Lake, an earlier
+  // form of the loop).
 #pragma omp simd
-  for (std::size_t k = 0; k < whole; ++k) {
+  for (std::size_t k = 0; k < half; ++k) {
     const kernel::Result r = kernel::kernel<want_refraction>(c[0][k], c[1][k], c[2][k], c[3][k], c[4][k],
                                                              c[5][k], c[6][k], c[7][k]);
+    const std::size_t h = k + half;
+    const kernel::Result r2 = kernel::kernel<want_refraction>(c[0][h], c[1][h], c[2][h], c[3][h], c[4][h],
+                                                              c[5][h], c[6][h], c[7][h]);
     l.tx[k] = r.t[0], l.ty[k] = r.t[1], l.tz[k] = r.t[2], l.ct[k] = r.cos_t;
     l.crossing[k] = r.tir ? kTir : kRefracted, l.ok[k] = r.certified ? 1 : 0;
+    l.tx[h] = r2.t[0], l.ty[h] = r2.t[1], l.tz[h] = r2.t[2], l.ct[h] = r2.cos_t;
+    l.crossing[h] = r2.tir ? kTir : kRefracted, l.ok[h] = r2.certified ? 1 : 0;
   }
 }
 
