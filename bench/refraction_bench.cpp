@@ -1,6 +1,6 @@
 // Certified snell::refract against the textbook double formula, on the same inputs in one run.
 //
-//   refraction_bench [--benchmark_filter=...]
+//   refraction_bench [--benchmark_filter=...] [--benchmark_repetitions=5]
 //
 // Input sets (fixed seed, 4096 cases each, cycled):
 //   random        d and n uniform on the sphere, n1 and n2 uniform in [1, 2.5]
@@ -16,6 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -157,30 +158,43 @@ BENCHMARK(BM_Certified)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_CertifiedInteract)->ArgName("set")->Arg(0)->Arg(1)->Arg(2);
 
 // The console output, then each benchmark's throughput over the textbook batch loop's on the same
-// input set, from this run (the figure docs/BENCHMARKS.md records).
+// input set, from this run (the figure docs/BENCHMARKS.md records). With --benchmark_repetitions=N
+// each figure is the median of the N repetitions (aggregate rows are not counted again):
+// one slow spell of this shared machine then moves neither side of a ratio.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate) continue;
       const auto it = run.counters.find("items_per_second");
-      if (it != run.counters.end()) rates_.emplace_back(run.benchmark_name(), double(it->second));
+      if (it == run.counters.end()) continue;
+      auto pos = std::find_if(rates_.begin(), rates_.end(), [&](const auto& r) { return r.first == run.benchmark_name(); });
+      if (pos == rates_.end()) pos = rates_.insert(rates_.end(), {run.benchmark_name(), {}});
+      pos->second.push_back(double(it->second));
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nthroughput over BM_TextbookBatch on the same set, this run:\n");
-    for (const auto& [name, rate] : rates_) {
+    std::printf("\nthroughput over BM_TextbookBatch on the same set, this run (median of each one's runs):\n");
+    for (const auto& [name, rates] : rates_) {
       const std::string set = name.substr(name.find('/'));
       double base = 0;
-      for (const auto& [other, other_rate] : rates_)
-        if (other == "BM_TextbookBatch" + set) base = other_rate;
-      if (base > 0) std::printf("  %-32s %8.2f M/s  %6.3f x\n", name.c_str(), rate / 1e6, rate / base);
+      for (const auto& [other, other_rates] : rates_)
+        if (other == "BM_TextbookBatch" + set) base = median(other_rates);
+      const double rate = median(rates);
+      if (base > 0)
+        std::printf("  %-32s %8.2f M/s  %6.3f x  (%zu runs)\n", name.c_str(), rate / 1e6, rate / base, rates.size());
     }
   }
 
  private:
-  std::vector<std::pair<std::string, double>> rates_;
+  static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  std::vector<std::pair<std::string, std::vector<double>>> rates_;  // in the order they first ran
 };
 
 }  // namespace
