@@ -1,6 +1,8 @@
 // Certified snell::refract against the textbook double formula, on the same inputs in one run.
 //
-//   refraction_bench [--benchmark_filter=...] [--benchmark_repetitions=5]
+//   refraction_bench [--benchmark_filter=...]
+//   refraction_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
+//                    (the figures docs/BENCHMARKS.md records: medians of runs in shuffled order)
 //
 // Input sets (fixed seed, 4096 cases each, cycled):
 //   random        d and n uniform on the sphere, n1 and n2 uniform in [1, 2.5]
@@ -177,6 +179,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf("\nthroughput over BM_TextbookBatch on the same set, this run (median of each one's runs):\n");
+    std::sort(rates_.begin(), rates_.end());  // by name (--benchmark_enable_random_interleaving shuffles the runs)
     for (const auto& [name, rates] : rates_) {
       const std::string set = name.substr(name.find('/'));
       double base = 0;
@@ -194,7 +197,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const std::size_t n = v.size();
     return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   }
-  std::vector<std::pair<std::string, std::vector<double>>> rates_;  // in the order they first ran
+  std::vector<std::pair<std::string, std::vector<double>>> rates_;
 };
 
 }  // namespace
