@@ -174,10 +174,10 @@ static_assert(sizeof(RefractionQuery) == 8 * sizeof(double) && offsetof(Refracti
 using V2 = double __attribute__((vector_size(16)));
 using V4 = double __attribute__((vector_size(32)));
 
-// Lane k gets query q[index[k]]. Four lanes at a time: for each pair of fields, the pair of
-// four queries is loaded as two vectors of two halves (a half from memory into the upper lane
-// is one vinsertf128) and interleaved by two shuffles into the two columns: per four lanes, 16
-// half-vector loads, 8 shuffles and 8 stores. The kernel loop reading its inputs from the queries
+// Lane k gets query q[index[k]]. Four lanes at a time: for each pair of fields, the four
+// queries' 16-byte halves that hold them are loaded two to a vector (rays 0 and 2, rays 1 and 3;
+// the upper half straight from memory, one vinsertf128), and two unpack shuffles make the two
+// columns: per four lanes, 16 half-vector loads, 8 shuffles and 8 stores. The kernel loop reading its inputs from the queries
 // in place took 64 loads and 56 shuffles per eight lanes on AVX-512 (GCC emits no gathers
 // there), on the port its arithmetic needs too. A first form, whole 64-byte queries transposed
 // 8 × 8 by 24 shuffles, suited AVX-512 but GCC lowered it for AVX2 into scalar moves through the
@@ -258,7 +258,8 @@ using V4 = double __attribute__((vector_size(32)));
   }
 }
 
-// 0, 1, … kBlock − 1: stage_lanes' index for a whole block in order.
+// 0, 1, … kBlock − 1: stage_lanes' index for queries taken in order (the whole block for the
+// filter, the rescaled copies of the second pass).
 constexpr struct Identity {
   std::size_t index[kBlock];
   constexpr Identity() : index() {
@@ -332,7 +333,6 @@ bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     RefractionQuery q[kBlock];
     Copies() {}
   } scaled;
-  std::size_t same[kBlock];
   std::size_t kept = 0;
   for (std::size_t k = 0; k < m; ++k) {
     const RefractionQuery& q = queries[lane[k]];
@@ -341,11 +341,10 @@ bool refract_block(const RefractionQuery* queries, std::size_t count, Refraction
     const double si = kernel::unit_scale(q.n1, q.n2, q.n2);
     if (sd == 0 || sn == 0 || si == 0) continue;  // cannot be brought into range
     new (&scaled.q[kept]) RefractionQuery{q.d * sd, q.n * sn, q.n1 * si, q.n2 * si};
-    same[kept] = kept;
     lane[kept++] = lane[k];
   }
   if (kept == 0) return false;
-  kernel_lanes(scaled.q, same, kept, s, l);
+  kernel_lanes(scaled.q, kIdentity.index, kept, s, l);
   store_lanes(l, lane, kept, out, certified);
   return false;
 }
