@@ -427,6 +427,33 @@ TEST_F(MeshIo, PlyHeaderWithControlCharactersOrNonAsciiBytes) {
   expect_message(read_error(bell), bell, "line 3: byte 0x07 at column 9: a PLY header holds ASCII text only");
 }
 
+// Found by fuzz_mesh_obj (fuzz finding 16): OpenMesh's OBJ reader takes a vertical tab for a
+// separator, which the scan did not, so it read "f" as a face line the scan had not checked, and
+// failed an assertion (abort). A control character other than tab is refused on every line of
+// the text formats whose scan skips lines it does not know (OBJ, ASCII STL, PLY headers); UTF-8
+// stays allowed (names and comments).
+TEST_F(MeshIo, TextFormatsWithControlCharacters) {
+  const char finding[] = "]-1\nf\v\0\0\0f\v/-/1  4 3\n";  // the fuzzer's input, as found
+  const std::string obj = write("finding16.obj", std::string(finding, sizeof finding - 1));
+  expect_message(read_error(obj), obj, "line 2: byte 0x0B at column 2: an OBJ file is text, with no control characters but tab");
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const std::string nul = write("nul.obj", tri + std::string("f 1 2\0 3\n", 9));
+  expect_message(read_error(nul), nul, "line 4: byte 0x00 at column 6:");
+  const std::string utf8 = write("utf8.obj", "# made in Zürich\no Glaslinse\u00e9\n" + tri + "f 1 2 3\n");
+  EXPECT_EQ(snell::read_mesh(utf8).faces.size(), 1u);
+  // OFF's scan parses every line it passes on: there a vertical tab inside a vertex line is a
+  // coordinate that is not a number (and bytes after a face's indices are ignored, as OpenMesh
+  // ignores them: MeshIo.OffWordsAfterAFacesIndices).
+  const std::string off = write("vt.off", "OFF\n3 1 0\n0 0 0\n1 0\v0\n0 1 0\n3 0 1 2\n");
+  EXPECT_NE(read_error(off).find("line 4: vertex 1"), std::string::npos) << read_error(off);
+  // In the first 512 bytes a control character makes an STL binary (OpenMesh's rule, extended):
+  // a long name puts this one beyond them.
+  const std::string stl = write("ff.stl",
+                                "solid " + std::string(520, 't') + "\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                "vertex 1 0 0\nvertex 0 1\f0\nendloop\nendfacet\nendsolid t\n");
+  expect_message(read_error(stl), stl, "line 6: byte 0x0C at column 11: an ASCII STL file is text, with no control characters but tab");
+}
+
 // Found by fuzz_mesh_ply: an element with a huge count and no properties needs no bytes, so the
 // byte check let it through, and walking its records ran for ever.
 TEST_F(MeshIo, PlyElementWithRecordsButNoProperties) {

@@ -112,6 +112,27 @@ std::vector<std::string_view> split(std::string_view line) {
 
 std::string at_line(std::size_t line) { return "line " + std::to_string(line) + ": "; }
 
+// Refuses, in a line of a text format, a control character other than the separators split()
+// knows (tab, carriage return), and a byte beyond ASCII unless beyond_ascii_ok. OpenMesh's
+// readers split words at every character isspace() knows (vertical tab and form feed too) and
+// keep a NUL inside a word, so with such a byte this scan and OpenMesh read different words:
+// OpenMesh then looped on its failed stream until memory ran out (a PLY header, fuzz finding 13)
+// or failed an assertion and aborted (OBJ, finding 16). Used where the scan skips lines it does
+// not recognise (PLY headers, OBJ, ASCII STL); OFF's scan parses every line it lets through, and
+// its faces may carry any bytes after their indices, which OpenMesh ignores. what ends the
+// message.
+void require_text(std::string_view line, std::size_t line_number, bool beyond_ascii_ok, const char* what) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(line[i]);
+    const bool separator = byte == '\t' || byte == '\r';  // as split() reads them
+    if ((byte < 0x20 && !separator) || byte == 0x7f || (byte >= 0x80 && !beyond_ascii_ok)) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(byte));
+      fail(at_line(line_number) + "byte " + hex + " at column " + std::to_string(i + 1) + ": " + what);
+    }
+  }
+}
+
 // A byte count computed in long double from a header's claim, as a whole number. Below 2^64 it is
 // exact (long double holds every integer there, so products and sums of the counts that stay below
 // it are not rounded); from 2^64 on, where a cast to an integer type would be undefined (fuzz
@@ -262,22 +283,9 @@ ScanResult scan_ply(std::string_view data) {
   std::vector<PlyElement> elements;
   while (lines.next(line)) {
     const auto tok = split(line);
-    // A header is ASCII text. OpenMesh splits it at every character isspace() knows (vertical
-    // tab and form feed too) and keeps a NUL inside a word, so a name holding such bytes made it
-    // read a word where it expected a number, and loop on the failed stream until memory ran
-    // out (found by fuzz_mesh_ply). Control characters other than the separators split() knows
-    // (tab, carriage return) are refused on every line, bytes beyond ASCII outside comments.
+    // A header is ASCII text (a comment may be UTF-8: tools write their names there).
     const bool free_text = !tok.empty() && (tok[0] == "comment" || tok[0] == "obj_info");
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const auto byte = static_cast<unsigned char>(line[i]);
-      const bool separator = byte == '\t' || byte == '\r';  // as split() reads them
-      if ((byte < 0x20 && !separator) || byte == 0x7f || (byte >= 0x80 && !free_text)) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(byte));
-        fail(at_line(lines.number()) + "byte " + hex + " at column " + std::to_string(i + 1) +
-             ": a PLY header holds ASCII text only");
-      }
-    }
+    require_text(line, lines.number(), free_text, "a PLY header holds ASCII text only");
     if (tok.empty() || free_text) continue;
     if (tok[0] == "end_header") {
       have_end = true;
@@ -509,6 +517,7 @@ ScanResult scan_obj(std::string_view data) {
   std::string_view line;
   std::size_t faces = 0;
   while (lines.next(line)) {
+    require_text(line, lines.number(), true, "an OBJ file is text, with no control characters but tab");
     const auto tok = split(line);
     // OpenMesh's OBJ reader drops a face of fewer than 3 vertices without a word: refused here.
     // Its references are "v", "v/vt", "v//vn" or "v/vt/vn"; v counts from 1, or back from -1 (the
@@ -706,6 +715,7 @@ ScanResult scan_stl(std::string_view data) {
   std::size_t last_line = 0;     // the last line that holds anything, and its first word
   std::string last_word;
   while (lines.next(line)) {
+    require_text(line, lines.number(), true, "an ASCII STL file is text, with no control characters but tab");
     const auto tok = split(line);
     if (!tok.empty()) {
       last_line = lines.number();
