@@ -31,6 +31,7 @@ snell_add_library(core
 # floating-point exception flags. None of this changes a result. -fschedule-insns
 # -fsched-pressure (instruction scheduling before register allocation, which GCC leaves off on
 # x86; GCC's flags, Clang has neither) made the batch 3 % faster in alternating runs on an Ice
-# Lake Xeon, the scalar path no slower.
+# Lake Xeon, the scalar path no slower; without them the batch is 12 % slower on a Zen 3 EPYC
+# (85.5 against 76.0 us per 4,096 random rays, 2026-12-23).
 set_source_files_properties(src/refraction.cpp PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fopenmp-simd;$<$<CXX_COMPILER_ID:GNU>:-fschedule-insns;-fsched-pressure>")
