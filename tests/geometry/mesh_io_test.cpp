@@ -445,7 +445,8 @@ TEST_F(MeshIo, TextFormatsWithControlCharacters) {
   // coordinate that is not a number (and bytes after a face's indices are ignored, as OpenMesh
   // ignores them: MeshIo.OffWordsAfterAFacesIndices).
   const std::string off = write("vt.off", "OFF\n3 1 0\n0 0 0\n1 0\v0\n0 1 0\n3 0 1 2\n");
-  EXPECT_NE(read_error(off).find("line 4: vertex 1"), std::string::npos) << read_error(off);
+  const std::string off_error = read_error(off);
+  EXPECT_NE(off_error.find("line 4: vertex 1"), std::string::npos) << off_error;
   // In the first 512 bytes a control character makes an STL binary (OpenMesh's rule, extended):
   // a long name puts this one beyond them.
   const std::string stl = write("ff.stl",
