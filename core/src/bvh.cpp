@@ -35,18 +35,23 @@ constexpr int kBins = 16;
 constexpr int kMaxDepth = 96;  // beyond this a node becomes a leaf, however many faces it holds
 constexpr std::uint32_t kParallelBoundsThreshold = 1u << 16;
 
+// Four floats, x, y, z and a fourth lane the build carries along but never reads: the boxes and
+// centroids of the build are one vector each, so that growing a box is one min and one max
+// (GCC vector extensions, SSE on x86; the scalar min/max per coordinate were a fifth of the build).
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+// a < b ? a : b lane by lane, which is SSE's minps exactly (the second operand where either is NaN).
+[[gnu::always_inline]] inline F4 min4(F4 a, F4 b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline F4 max4(F4 a, F4 b) { return a > b ? a : b; }
+
 // A box during the build: float coordinates relative to the anchor, each rounded outward from
 // the exact vertex − anchor (round_down, round_up below), so that anchor + box contains its faces
 // exactly; the 4-wide nodes' boxes are these floats unchanged. Empty: lo = +inf, hi = -inf.
 struct Box {
   static constexpr float kInf = std::numeric_limits<float>::infinity();
-  float lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
-  void grow(const float (&p)[3]) {
-    for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
-  }
-  void grow(const Box& b) {  // componentwise, so that an empty b (lo = +inf, hi = -inf) is a no-op
-    for (std::size_t i = 0; i < 3; ++i) lo[i] = std::min(lo[i], b.lo[i]), hi[i] = std::max(hi[i], b.hi[i]);
-  }
+  F4 lo = {kInf, kInf, kInf, kInf}, hi = {-kInf, -kInf, -kInf, -kInf};
+  void grow(F4 l, F4 h) { lo = min4(l, lo), hi = max4(h, hi); }
+  void grow(const Box& b) { grow(b.lo, b.hi); }  // lane by lane: an empty b is a no-op
   double half_area() const {  // in double: the SAH compares sums of these
     const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
     return x < 0 ? 0.0 : x * y + y * z + z * x;
@@ -88,15 +93,19 @@ void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
   throw InvalidInput(std::string("Bvh::") + fn + ": " + which + msg.str());
 }
 
-// A face being sorted into the tree: 28 bytes (float boxes halve the bytes the binning and
-// partition passes stream through, against double ones).
+// A face being sorted into the tree: its box, the face's index in the box's fourth lane (32
+// bytes, two aligned vector loads; float boxes halve the bytes the binning and partition passes
+// stream through, against double ones).
 struct Prim {
-  Box box;
-  std::uint32_t face;
-  float centroid(std::size_t axis) const { return (box.lo[axis] + box.hi[axis]) * 0.5f; }
-  void centroid(float (&c)[3]) const {
-    for (std::size_t i = 0; i < 3; ++i) c[i] = centroid(i);
+  Box box;  // lo[3] = 0; hi[3]: the face index's bits
+  // Twice the centroid (the build bins and splits on it, and nothing needs the half). The
+  // fourth lane is cleared first: a face index read as a float is a denormal, and an addition
+  // with one can take a microcode assist.
+  F4 centroid2() const {
+    constexpr I4 kXyz = {-1, -1, -1, 0};
+    return box.lo + F4(I4(box.hi) & kXyz);
   }
+  std::uint32_t face() const { return std::bit_cast<std::uint32_t>(box.hi[3]); }
 };
 static_assert(std::is_trivially_destructible_v<Prim>);  // the build never destroys its Prims
 
@@ -106,12 +115,13 @@ struct Builder {
   // accesses to boxes and centroids took most of the build).
   Prim* prims;
   const BvhOptions& options;
-  std::atomic<std::uint32_t> next_node{2};  // children in pairs from 2: a pair shares a cache line
 
   // The bounds of a range's faces and of their centroids.
   struct Bounds {
     Box faces, centroids;
   };
+
+  std::atomic<std::uint32_t> next_node{2};  // children in pairs from 2: a pair shares a cache line
 
   // Builds the subtree of faces order[begin, end) at nodes[index]. known: the range's bounds when
   // the parent's bins already gave them (a split at a bin boundary), else null.
@@ -122,10 +132,9 @@ struct Builder {
     // has not yet spread over the threads.
     auto accumulate = [&](std::uint32_t b, std::uint32_t e, Bounds acc) {
       for (std::uint32_t i = b; i < e; ++i) {
-        float c[3];
-        prims[i].centroid(c);
+        const F4 c = prims[i].centroid2();
         acc.faces.grow(prims[i].box);
-        acc.centroids.grow(c);
+        acc.centroids.grow(c, c);
       }
       return acc;
     };
@@ -146,7 +155,7 @@ struct Builder {
       all = accumulate(begin, end, Bounds{});
     }
     const Box& bounds = all.faces;
-    const Box& cbounds = all.centroids;
+    const Box& cbounds = all.centroids;  // of the doubled centroids
     NodeT& node = nodes[index];
     for (std::size_t k = 0; k < 3; ++k) node.lo[k] = bounds.lo[k], node.hi[k] = bounds.hi[k];
     const std::uint32_t count = end - begin;
@@ -163,18 +172,19 @@ struct Builder {
     if (extent[axis] > 0) {
       std::array<Box, kBins> bin_box, bin_cbox;
       std::array<std::uint32_t, kBins> bin_count{};
-      const double scale = kBins / extent[axis];
-      auto bin_of = [&](const Prim& p) {
-        const int b = static_cast<int>((double(p.centroid(axis)) - cbounds.lo[axis]) * scale);
+      // In float: any function of the centroid would do, so long as the partition below uses
+      // the same one.
+      const float scale = static_cast<float>(kBins / extent[axis]), c_lo = cbounds.lo[axis];
+      auto bin_of = [&](F4 c) {
+        const int b = static_cast<int>((c[axis] - c_lo) * scale);
         return std::clamp(b, 0, kBins - 1);
       };
       for (std::uint32_t i = begin; i < end; ++i) {
-        const int b = bin_of(prims[i]);
-        float c[3];
-        prims[i].centroid(c);
+        const F4 c = prims[i].centroid2();
+        const int b = bin_of(c);
         ++bin_count[b];
         bin_box[b].grow(prims[i].box);
-        bin_cbox[b].grow(c);
+        bin_cbox[b].grow(c, c);
       }
       // Sweep: cost of splitting after bin s = A_left N_left + A_right N_right (traversal cost
       // folded into the leaf comparison below).
@@ -210,7 +220,7 @@ struct Builder {
         }
         mid = static_cast<std::uint32_t>(
             std::partition(prims + begin, prims + end,
-                           [&](const Prim& p) { return bin_of(p) < best_split; }) -
+                           [&](const Prim& p) { return bin_of(p.centroid2()) < best_split; }) -
             prims);
         split_by_bins = true;
       }
@@ -220,7 +230,7 @@ struct Builder {
       split_by_bins = false;
       std::nth_element(prims + begin, prims + mid, prims + end,
                        [&](const Prim& a, const Prim& b) {
-                         return a.centroid(axis) < b.centroid(axis);
+                         return a.centroid2()[axis] < b.centroid2()[axis];
                        });
     }
     const std::uint32_t left = next_node.fetch_add(2);
@@ -295,12 +305,6 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   if (nf >= std::numeric_limits<std::uint32_t>::max() / 2)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index");
   if (nf == 0) return;
-  // Allocated uninitialised and each face's entry constructed by the parallel loop that fills it:
-  // a vector would construct them all first, on one thread, touching every page serially.
-  struct Release {
-    std::size_t n;
-    void operator()(Prim* p) const { std::allocator<Prim>().deallocate(p, n); }
-  };
   // The anchor: the centre of the vertices' box, in double (any value would be correct; near the
   // centre keeps the float boxes tight however far the mesh is from the origin: a float box at
   // 10^6 would be rounded by 0.06, more than an icosphere 6's triangles).
@@ -321,19 +325,24 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
         return a;
       });
   for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * vbox[k] - 0.5 * vbox[k + 3];
+  // Allocated uninitialised and each face's entry constructed by the parallel loop that fills it:
+  // a vector would construct them all first, on one thread, touching every page serially.
+  struct Release {
+    std::size_t n;
+    void operator()(Prim* p) const { std::allocator<Prim>().deallocate(p, n); }
+  };
   const std::unique_ptr<Prim[], Release> prim_storage(std::allocator<Prim>().allocate(nf), Release{nf});
   Prim* const prims = prim_storage.get();
   tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
-    Prim* p = new (&prims[f]) Prim{};  // Prim is trivially destructible: nothing to destroy
+    Box box;
     for (std::uint32_t vi : mesh_.faces[f]) {
       const Vec3d& v = mesh_.vertices[vi];
-      for (std::size_t k = 0; k < 3; ++k) {
-        const double x = v[k] - anchor_[k];
-        p->box.lo[k] = std::min(p->box.lo[k], round_down(x));
-        p->box.hi[k] = std::max(p->box.hi[k], round_up(x));
-      }
+      const double x[3] = {v.x - anchor_.x, v.y - anchor_.y, v.z - anchor_.z};
+      box.grow(F4{round_down(x[0]), round_down(x[1]), round_down(x[2]), 0},
+               F4{round_up(x[0]), round_up(x[1]), round_up(x[2]), 0});
     }
-    p->face = static_cast<std::uint32_t>(f);
+    box.lo[3] = 0, box.hi[3] = std::bit_cast<float>(static_cast<std::uint32_t>(f));
+    new (&prims[f]) Prim{box};  // Prim is trivially destructible: nothing to destroy
   });
   // Not value-initialised: the 2 nf + 1 nodes allowed for are 2.4 times those used, and zeroing
   // them all was a measurable part of the build.
@@ -342,7 +351,7 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   Builder builder{prims, options};
   builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0, nullptr);
   leaf_faces_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) leaf_faces_[i] = {mesh_.faces[prims[i].face], prims[i].face};
+  for (std::size_t i = 0; i < nf; ++i) leaf_faces_[i] = {mesh_.faces[prims[i].face()], prims[i].face()};
   if (bin[0].count > 0) {  // the whole mesh in one leaf: a root with one slot
     Node root;
     for (std::size_t i = 0; i < 4; ++i) {
