@@ -172,12 +172,15 @@ struct Builder {
     if (extent[axis] > 0) {
       std::array<Box, kBins> bin_box, bin_cbox;
       std::array<std::uint32_t, kBins> bin_count{};
+      // No more bins than faces: the sweep's cost grows with the bins, and most nodes are near
+      // the leaves, where a few faces need no finer bins than that.
+      const int bins = static_cast<int>(std::min<std::uint32_t>(kBins, count));
       // In float: any function of the centroid would do, so long as the partition below uses
       // the same one.
-      const float scale = static_cast<float>(kBins / extent[axis]), c_lo = cbounds.lo[axis];
+      const float scale = static_cast<float>(bins / extent[axis]), c_lo = cbounds.lo[axis];
       auto bin_of = [&](F4 c) {
         const int b = static_cast<int>((c[axis] - c_lo) * scale);
-        return std::clamp(b, 0, kBins - 1);
+        return std::clamp(b, 0, bins - 1);
       };
       for (std::uint32_t i = begin; i < end; ++i) {
         const F4 c = prims[i].centroid2();
@@ -191,14 +194,14 @@ struct Builder {
       std::array<double, kBins> right_cost{};
       Box acc;
       std::uint32_t n = 0;
-      for (int s = kBins - 1; s > 0; --s) {
+      for (int s = bins - 1; s > 0; --s) {
         acc.grow(bin_box[s]), n += bin_count[s];
         right_cost[s] = acc.half_area() * n;
       }
       acc = Box{}, n = 0;
       double best = std::numeric_limits<double>::infinity();
       int best_split = -1;
-      for (int s = 1; s < kBins; ++s) {
+      for (int s = 1; s < bins; ++s) {
         acc.grow(bin_box[s - 1]), n += bin_count[s - 1];
         const double cost = acc.half_area() * n + right_cost[s];
         if (n > 0 && n < count && cost < best) best = cost, best_split = s;
@@ -214,7 +217,7 @@ struct Builder {
         if (count <= static_cast<std::uint32_t>(options.max_leaf_size)) return make_leaf();
       }
       if (best_split > 0) {
-        for (int b = 0; b < kBins; ++b) {
+        for (int b = 0; b < bins; ++b) {
           Bounds& side = b < best_split ? split_bounds[0] : split_bounds[1];
           side.faces.grow(bin_box[b]), side.centroids.grow(bin_cbox[b]);
         }
