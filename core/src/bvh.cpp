@@ -58,23 +58,31 @@ struct Box {
   }
 };
 
-// Float bounds that certainly contain x: the nearest float, then one float ulp outward. Always
-// stepping (rather than comparing the float with x first) costs a ulp of slack but no branch, and
-// does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3 has been seen to
-// drop that rounding when vectorising. The step (at least half a float ulp of x beyond the nearest
-// float) also covers the rounding of x itself when x is a double difference (u |x|, 2^29 times
-// smaller): round_down(fl(v - c)) <= v - c exactly. The step is taken on the float's bits (the
-// next float toward -inf or +inf; from ±0 the smallest subnormal; ±inf, for an x beyond FLT_MAX,
-// steps to ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into
-// libm, had about a quarter of the collapse's perf samples.
-float step_down(float f) {
-  if (f == 0) return -std::numeric_limits<float>::denorm_min();
-  if (f == -std::numeric_limits<float>::infinity()) return f;
-  const auto bits = std::bit_cast<std::uint32_t>(f);
-  return std::bit_cast<float>(f > 0 ? bits - 1 : bits + 1);  // +inf - 1 bit = FLT_MAX
+// Float bounds that certainly contain x, lane by lane: the nearest float, then one float ulp
+// outward. Always stepping (rather than comparing the float with x first) costs a ulp of slack
+// but no branch, and does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3
+// has been seen to drop that rounding when vectorising (here the rounding is one explicit vector
+// conversion). The step (at least half a float ulp of x beyond the nearest float) also covers the
+// rounding of x itself when x is a double difference (u |x|, 2^29 times smaller):
+// round_down(fl(v - c)) <= v - c exactly. The step is taken on the float's bits (the next float
+// toward -inf or +inf; from ±0 the smallest subnormal; ±inf, for an x beyond FLT_MAX, steps to
+// ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into libm, had
+// about a quarter of the collapse's perf samples, and the scalar steps' branches a tenth of the
+// build.
+using D4 = double __attribute__((vector_size(32)));
+F4 step_down(F4 f) {
+  constexpr F4 kMinusInf = {-Box::kInf, -Box::kInf, -Box::kInf, -Box::kInf};
+  constexpr I4 kMinusDenormMin = {std::bit_cast<std::int32_t>(-std::numeric_limits<float>::denorm_min()),
+                                  std::bit_cast<std::int32_t>(-std::numeric_limits<float>::denorm_min()),
+                                  std::bit_cast<std::int32_t>(-std::numeric_limits<float>::denorm_min()),
+                                  std::bit_cast<std::int32_t>(-std::numeric_limits<float>::denorm_min())};
+  // A comparison is -1 where true: bits - 1 above zero (+inf - 1 bit = FLT_MAX), bits + 1 below
+  // (the magnitude grows), -inf unchanged, ±0 to the smallest negative subnormal.
+  const I4 stepped = I4(f) + (f > 0) - ((f < 0) & (f != kMinusInf));
+  return F4(f == 0 ? kMinusDenormMin : stepped);
 }
-float round_down(double x) { return step_down(static_cast<float>(x)); }
-float round_up(double x) { return -step_down(static_cast<float>(-x)); }
+F4 round_down(D4 x) { return step_down(__builtin_convertvector(x, F4)); }
+F4 round_up(D4 x) { return -step_down(__builtin_convertvector(-x, F4)); }
 
 // Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is wrong.
 void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
@@ -340,9 +348,8 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     Box box;
     for (std::uint32_t vi : mesh_.faces[f]) {
       const Vec3d& v = mesh_.vertices[vi];
-      const double x[3] = {v.x - anchor_.x, v.y - anchor_.y, v.z - anchor_.z};
-      box.grow(F4{round_down(x[0]), round_down(x[1]), round_down(x[2]), 0},
-               F4{round_up(x[0]), round_up(x[1]), round_up(x[2]), 0});
+      const D4 x = D4{v.x, v.y, v.z, 0} - D4{anchor_.x, anchor_.y, anchor_.z, 0};
+      box.grow(round_down(x), round_up(x));
     }
     box.lo[3] = 0, box.hi[3] = std::bit_cast<float>(static_cast<std::uint32_t>(f));
     new (&prims[f]) Prim{box};  // Prim is trivially destructible: nothing to destroy

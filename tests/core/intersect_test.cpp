@@ -365,6 +365,47 @@ TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce)
   }
 }
 
+TEST(Bvh, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
+  // The float boxes' rounding at its range edge: vertices 10^300 from the anchor round to ±inf in
+  // float, and the box's outward step must then end at ±FLT_MAX on the inner side and ±inf on the
+  // outer (never a box that misses its face); vertices 10^-50 from the anchor round to ±0 in
+  // float, and must be stepped out to the smallest subnormals. Rays at every vertex from each
+  // octahedron's centre, and back from beyond the vertex, must find what a loop over every face
+  // finds.
+  TriangleMesh mesh;  // symmetric about the origin, so that the anchor (the box's centre) is 0
+  append(mesh, octahedron(0.5));
+  append(mesh, octahedron(1e-50));                      // rounds to ±0 in float
+  append(mesh, octahedron(1e299, {1e300, -1e300, 0}));  // beyond FLT_MAX on x and y
+  append(mesh, octahedron(1e299, {-1e300, 1e300, 0}));
+  const Bvh bvh(mesh);
+  ASSERT_EQ(bvh.check_bounds(), "");
+  const std::array<Vec3d, 3> centres{{{0, 0, 0}, {1e300, -1e300, 0}, {-1e300, 1e300, 0}}};
+  std::size_t crossings = 0;
+  for (const Vec3d& c : centres) {
+    for (const Vec3d& v : mesh.vertices) {
+      for (const Ray& ray : {Ray{c, v - c}, Ray{v + (v - c), c - v}}) {  // from inside, from outside
+        if (ray.direction == Vec3d{0, 0, 0} || !std::isfinite(ray.direction.x)) continue;
+        std::optional<Hit> best;
+        std::size_t count = 0;
+        for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+          const auto h = snell::intersect(ray, mesh, f);
+          if (!h) continue;
+          ++count;
+          if (!best || snell::nearer(ray, mesh, *h, *best)) best = h;
+        }
+        crossings += count;
+        const auto got = bvh.first_hit(ray);
+        ASSERT_EQ(bool(got), bool(best)) << ray;
+        if (best) {
+          EXPECT_EQ(got->face, best->face) << ray;
+        }
+        EXPECT_EQ(bvh.all_crossings(ray).size(), count) << ray;
+      }
+    }
+  }
+  EXPECT_GT(crossings, 30u);  // the rays do meet the faces
+}
+
 TEST(Bvh, FirstHitsTracesABatchWithTheAnswersOfFirstHitRayByRay) {
   // first_hits interleaves up to eight rays' traversals; each answer must be first_hit's, whatever
   // the batch's size (a lane refilled many times, fewer rays than lanes, none) and order. Rays
