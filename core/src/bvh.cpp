@@ -81,8 +81,8 @@ F4 step_down(F4 f) {
   const I4 stepped = I4(f) + (f > 0) - ((f < 0) & (f != kMinusInf));
   return F4(f == 0 ? kMinusDenormMin : stepped);
 }
-F4 round_down(D4 x) { return step_down(__builtin_convertvector(x, F4)); }
-F4 round_up(D4 x) { return -step_down(__builtin_convertvector(-x, F4)); }
+[[gnu::always_inline]] inline F4 round_down(D4 x) { return step_down(__builtin_convertvector(x, F4)); }
+[[gnu::always_inline]] inline F4 round_up(D4 x) { return -step_down(__builtin_convertvector(-x, F4)); }
 
 // Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is wrong.
 void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
@@ -117,27 +117,39 @@ struct Prim {
 };
 static_assert(std::is_trivially_destructible_v<Prim>);  // the build never destroys its Prims
 
+// The tree is built 4-wide directly (Wald et al. 2008's collapse, done as the splits are made): a
+// node starts with the two halves of its range's SAH split, then the child of largest area that
+// SAH splits again is replaced by its two halves while the node has fewer than four children.
+// No binary tree is made and collapsed afterwards: that pass was serial and, with its node
+// array, a fifth of the build of a 1.3M-face mesh.
+template <class NodeT>
 struct Builder {
   // The faces being sorted into the tree, each with its box: partitioned in place, so that the
   // binning and partition passes read them in sequence (through an index array, the random
   // accesses to boxes and centroids took most of the build).
   Prim* prims;
   const BvhOptions& options;
+  NodeT* nodes;  // room for the most a tree can have: a node has two children or more
+  std::atomic<std::uint32_t> next_node{1};  // node 0 is the root
 
   // The bounds of a range's faces and of their centroids.
   struct Bounds {
     Box faces, centroids;
   };
+  // Faces prims[begin, end) on their way to a leaf or a node.
+  struct Range {
+    std::uint32_t begin, end;
+    int depth;           // in binary splits from the root
+    bool known = false;  // bounds computed (or given by the parent's bins)
+    bool leaf = false;   // decided: a leaf
+    Bounds bounds;
+    std::uint32_t count() const { return end - begin; }
+  };
 
-  std::atomic<std::uint32_t> next_node{2};  // children in pairs from 2: a pair shares a cache line
-
-  // Builds the subtree of faces order[begin, end) at nodes[index]. known: the range's bounds when
-  // the parent's bins already gave them (a split at a bin boundary), else null.
-  template <class NodeT>
-  void build(NodeT* nodes, std::uint32_t index, std::uint32_t begin, std::uint32_t end, int depth,
-             const Bounds* known) {
-    // Else computed here; in parallel near the root, where the ranges are long and the recursion
-    // has not yet spread over the threads.
+  void compute_bounds(Range& r) const {
+    if (r.known) return;
+    // In parallel near the root, where the ranges are long and the recursion has not yet spread
+    // over the threads.
     auto accumulate = [&](std::uint32_t b, std::uint32_t e, Bounds acc) {
       for (std::uint32_t i = b; i < e; ++i) {
         const F4 c = prims[i].centroid2();
@@ -146,29 +158,34 @@ struct Builder {
       }
       return acc;
     };
-    Bounds all;
-    if (known) {
-      all = *known;
-    } else if (end - begin > kParallelBoundsThreshold) {
-      all = tbb::parallel_reduce(
-          tbb::blocked_range<std::uint32_t>(begin, end, kParallelBoundsThreshold / 4), Bounds{},
-          [&](const tbb::blocked_range<std::uint32_t>& r, Bounds acc) {
-            return accumulate(r.begin(), r.end(), acc);
+    if (r.count() > kParallelBoundsThreshold) {
+      r.bounds = tbb::parallel_reduce(
+          tbb::blocked_range<std::uint32_t>(r.begin, r.end, kParallelBoundsThreshold / 4), Bounds{},
+          [&](const tbb::blocked_range<std::uint32_t>& b, Bounds acc) {
+            return accumulate(b.begin(), b.end(), acc);
           },
           [](Bounds a, const Bounds& b) {
             a.faces.grow(b.faces), a.centroids.grow(b.centroids);
             return a;
           });
     } else {
-      all = accumulate(begin, end, Bounds{});
+      r.bounds = accumulate(r.begin, r.end, Bounds{});
     }
-    const Box& bounds = all.faces;
-    const Box& cbounds = all.centroids;  // of the doubled centroids
-    NodeT& node = nodes[index];
-    for (std::size_t k = 0; k < 3; ++k) node.lo[k] = bounds.lo[k], node.hi[k] = bounds.hi[k];
-    const std::uint32_t count = end - begin;
-    auto make_leaf = [&] { node.first = begin, node.count = count; };
-    if (count <= 2 || depth >= kMaxDepth) return make_leaf();
+    r.known = true;
+  }
+
+  // Decides range r: a leaf (r.leaf set; returns false) or a split into two, left and right
+  // (returns true). Either way r's bounds are known after.
+  bool split(Range& r, Range& left, Range& right) const {
+    compute_bounds(r);
+    const Box& bounds = r.bounds.faces;
+    const Box& cbounds = r.bounds.centroids;  // of the doubled centroids
+    const std::uint32_t begin = r.begin, end = r.end, count = r.count();
+    auto make_leaf = [&] {
+      r.leaf = true;
+      return false;
+    };
+    if (count <= 2 || r.depth >= kMaxDepth) return make_leaf();
 
     // The axis of largest centroid extent, binned SAH along it.
     const Vec3d extent{double(cbounds.hi[0]) - cbounds.lo[0], double(cbounds.hi[1]) - cbounds.lo[1],
@@ -244,69 +261,69 @@ struct Builder {
                          return a.centroid2()[axis] < b.centroid2()[axis];
                        });
     }
-    const std::uint32_t left = next_node.fetch_add(2);
-    node.first = left, node.count = 0;
-    const Bounds* known_left = split_by_bins ? &split_bounds[0] : nullptr;
-    const Bounds* known_right = split_by_bins ? &split_bounds[1] : nullptr;
-    auto build_left = [&] { build(nodes, left, begin, mid, depth + 1, known_left); };
-    auto build_right = [&] { build(nodes, left + 1, mid, end, depth + 1, known_right); };
-    if (count > static_cast<std::uint32_t>(options.parallel_threshold)) {
-      tbb::parallel_invoke(build_left, build_right);
+    left = Range{begin, mid, r.depth + 1, split_by_bins, false, split_bounds[0]};
+    right = Range{mid, end, r.depth + 1, split_by_bins, false, split_bounds[1]};
+    return true;
+  }
+
+  // Makes nodes[index] from the two halves of its range's split, and its subtrees.
+  void build_node(std::uint32_t index, const Range& first, const Range& second) {
+    std::array<Range, 4> child{first, second, first, first};
+    std::size_t n = 2;
+    const auto large = [&](const Range& r) { return r.count() > static_cast<std::uint32_t>(options.parallel_threshold); };
+    if (large(first) && large(second)) {
+      // Near the root both halves are split (each has a larger area than its own halves): in
+      // parallel, as the binary build would split them.
+      Range halves[2][2];
+      bool split_done[2];
+      tbb::parallel_invoke([&] { split_done[0] = split(child[0], halves[0][0], halves[0][1]); },
+                           [&] { split_done[1] = split(child[1], halves[1][0], halves[1][1]); });
+      for (std::size_t i = 0; i < 2; ++i)
+        if (split_done[i]) child[i] = halves[i][0], child[n++] = halves[i][1];
+    }
+    while (n < 4) {  // the child of largest area not yet known to be a leaf, split
+      std::size_t widest = n;
+      double widest_area = -1;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (child[i].leaf) continue;
+        compute_bounds(child[i]);
+        const double area = child[i].bounds.faces.half_area();
+        if (area > widest_area) widest = i, widest_area = area;
+      }
+      if (widest == n) break;
+      Range left, right;
+      if (split(child[widest], left, right)) child[widest] = left, child[n++] = right;
+    }
+    // Each child: a leaf, or split (the last ones added were not tried yet) and built as a node;
+    // the large ones in parallel.
+    NodeT& node = nodes[index];
+    for (std::size_t i = 0; i < 4; ++i) {
+      node.first[i] = 0, node.count[i] = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        node.box[0][k][i] = std::numeric_limits<float>::infinity();
+        node.box[1][k][i] = -std::numeric_limits<float>::infinity();
+      }
+    }
+    const auto build_child = [&](std::size_t i) {
+      Range& c = child[i];
+      Range left, right;
+      if (!c.leaf && split(c, left, right)) {
+        const std::uint32_t at = next_node.fetch_add(1);
+        node.first[i] = at;
+        build_node(at, left, right);
+      } else {
+        node.first[i] = c.begin, node.count[i] = c.count();
+      }
+      for (std::size_t k = 0; k < 3; ++k)
+        node.box[0][k][i] = c.bounds.faces.lo[k], node.box[1][k][i] = c.bounds.faces.hi[k];
+    };
+    if (std::any_of(child.begin(), child.begin() + n, large)) {
+      tbb::parallel_for(std::size_t{0}, n, build_child);
     } else {
-      build_left(), build_right();
+      for (std::size_t i = 0; i < n; ++i) build_child(i);
     }
   }
 };
-
-// A node of the binary tree the builder makes, collapsed into the 4-wide tree afterwards.
-struct BinaryNode {
-  float lo[3], hi[3];  ///< relative to the anchor, rounded outward (a Box's)
-  std::uint32_t first;  ///< leaf: index into order; interior: index of the left child
-  std::uint32_t count;  ///< leaf: number of faces (> 0); interior: 0 (right child = first + 1)
-};
-
-double half_area(const BinaryNode& n) {
-  const double x = double(n.hi[0]) - n.lo[0], y = double(n.hi[1]) - n.lo[1], z = double(n.hi[2]) - n.lo[2];
-  return x * y + y * z + z * x;
-}
-
-// Collapses the binary subtree at b into 4-wide nodes appended to out (Wald et al. 2008): the
-// node's children are b's two, then the interior child of largest area is replaced by its own two
-// children while there are fewer than four. Returns the index of the node made.
-template <class NodeT>
-std::uint32_t collapse(const BinaryNode* bin, std::uint32_t b, std::vector<NodeT>& out) {
-  std::array<std::uint32_t, 4> slot{bin[b].first, bin[b].first + 1, 0, 0};
-  std::size_t n = 2;
-  while (n < 4) {
-    std::size_t widest = n;
-    double widest_area = -1;
-    for (std::size_t i = 0; i < n; ++i)
-      if (bin[slot[i]].count == 0 && half_area(bin[slot[i]]) > widest_area)
-        widest = i, widest_area = half_area(bin[slot[i]]);
-    if (widest == n) break;
-    const std::uint32_t c = slot[widest];
-    slot[widest] = bin[c].first, slot[n++] = bin[c].first + 1;
-  }
-  const auto index = static_cast<std::uint32_t>(out.size());
-  out.emplace_back();
-  for (std::size_t i = 0; i < 4; ++i) {
-    NodeT& node = out[index];
-    node.first[i] = 0, node.count[i] = 0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      node.box[0][k][i] = i < n ? bin[slot[i]].lo[k] : std::numeric_limits<float>::infinity();
-      node.box[1][k][i] = i < n ? bin[slot[i]].hi[k] : -std::numeric_limits<float>::infinity();
-    }
-    if (i >= n) continue;
-    const BinaryNode& c = bin[slot[i]];
-    if (c.count > 0) {
-      node.first[i] = c.first, node.count[i] = c.count;
-    } else {
-      const std::uint32_t child = collapse(bin, slot[i], out);  // out may have grown: index again
-      out[index].first[i] = child;
-    }
-  }
-  return index;
-}
 
 }  // namespace
 
@@ -354,30 +371,31 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     box.lo[3] = 0, box.hi[3] = std::bit_cast<float>(static_cast<std::uint32_t>(f));
     new (&prims[f]) Prim{box};  // Prim is trivially destructible: nothing to destroy
   });
-  // Not value-initialised: the 2 nf + 1 nodes allowed for are 2.4 times those used, and zeroing
-  // them all was a measurable part of the build.
-  const std::unique_ptr<BinaryNode[]> bin_storage(new BinaryNode[2 * nf + 1]);
-  BinaryNode* const bin = bin_storage.get();
-  Builder builder{prims, options};
-  builder.build(bin, 0, 0, static_cast<std::uint32_t>(nf), 0, nullptr);
-  leaf_faces_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) leaf_faces_[i] = {mesh_.faces[prims[i].face()], prims[i].face()};
-  if (bin[0].count > 0) {  // the whole mesh in one leaf: a root with one slot
-    Node root;
+  // Not value-initialised: the nf nodes allowed for are about six times those used, and their
+  // pages are touched only as nodes are made.
+  const std::unique_ptr<Node[]> node_storage(new Node[nf]);
+  Builder<Node> builder{prims, options, node_storage.get()};
+  using Range = Builder<Node>::Range;
+  Range root{0, static_cast<std::uint32_t>(nf), 0, false, false, {}}, left{}, right{};
+  if (builder.split(root, left, right)) {
+    builder.build_node(0, left, right);
+  } else {  // the whole mesh in one leaf: a root with one slot
+    Node& node = node_storage[0];
     for (std::size_t i = 0; i < 4; ++i) {
-      root.first[i] = 0, root.count[i] = 0;
+      node.first[i] = 0, node.count[i] = 0;
       for (std::size_t k = 0; k < 3; ++k) {
-        root.box[0][k][i] = i == 0 ? bin[0].lo[k] : std::numeric_limits<float>::infinity();
-        root.box[1][k][i] = i == 0 ? bin[0].hi[k] : -std::numeric_limits<float>::infinity();
+        node.box[0][k][i] = i == 0 ? root.bounds.faces.lo[k] : std::numeric_limits<float>::infinity();
+        node.box[1][k][i] = i == 0 ? root.bounds.faces.hi[k] : -std::numeric_limits<float>::infinity();
       }
     }
-    root.first[0] = bin[0].first, root.count[0] = bin[0].count;
-    nodes_.push_back(root);
-  } else {
-    nodes_.reserve(builder.next_node.load() / 3 + 1);
-    collapse(bin, 0, nodes_);
+    node.count[0] = static_cast<std::uint32_t>(nf);
   }
-  nodes_.shrink_to_fit();
+  nodes_.assign(node_storage.get(), node_storage.get() + builder.next_node.load());
+  leaf_faces_.resize(nf);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      leaf_faces_[i] = {mesh_.faces[prims[i].face()], prims[i].face()};
+  });
 }
 
 std::string Bvh::check_bounds() const {

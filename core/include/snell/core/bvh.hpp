@@ -4,9 +4,10 @@
 //   snell::Bvh bvh(snell::icosphere(5));                 // takes the mesh (moved or copied)
 //   if (auto hit = bvh.first_hit({origin, direction})) use(hit->face, hit->t);
 //
-// Build: binned surface-area heuristic (16 bins on centroids), subtrees built in parallel with
-// TBB, then the binary tree collapsed into a 4-wide one (each node holds the boxes of up to four
-// children, the largest interior child replaced by its two until there are four). Boxes are
+// Build: binned surface-area heuristic (up to 16 bins on centroids, along the axis of largest
+// extent), 4-wide nodes made directly as the splits are made (a node's range split in two, then
+// the child of largest area that SAH splits replaced by its two halves until there are four),
+// subtrees built in parallel with TBB. Boxes are
 // stored in float relative to an anchor (the centre of the vertices' box), rounded outward, so they
 // contain their faces exactly and stay tight however far the mesh lies from the origin.
 // Traversal: SSE2 slab tests in double, four boxes per node, the ray's origin bracketed against
