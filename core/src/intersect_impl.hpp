@@ -28,10 +28,33 @@ namespace snell::detail {
   return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
 }
 
+/// Two doubles, one face per lane (GCC vector extensions: an SSE2 register on baseline x86-64).
+using Double2 = double __attribute__((vector_size(16)));
+using Mask2 = std::int64_t __attribute__((vector_size(16)));
+/// max_norm, edge_value and edge_bound for two faces at once: each lane computes exactly the
+/// scalar functions' operations in their order, so that the filter's bound holds lane by lane.
+[[gnu::always_inline]] inline Double2 max_norm(const Double2 (&v)[3]) {
+  constexpr Mask2 kAbs = {0x7fffffffffffffff, 0x7fffffffffffffff};
+  const Double2 x = Double2(Mask2(v[0]) & kAbs), y = Double2(Mask2(v[1]) & kAbs), z = Double2(Mask2(v[2]) & kAbs);
+  const Double2 xy = y > x ? y : x;  // std::max(x, y): the first of equals (no NaNs here)
+  return z > xy ? z : xy;
+}
+[[gnu::always_inline]] inline Double2 edge_value(const Vec3d& d, const Double2 (&A)[3], const Double2 (&B)[3]) {
+  return d.x * (A[1] * B[2] - A[2] * B[1]) + d.y * (A[2] * B[0] - A[0] * B[2]) +
+         d.z * (A[0] * B[1] - A[1] * B[0]);
+}
+[[gnu::always_inline]] inline Double2 edge_bound(Double2 A_max, Double2 B_max, double d1) {
+  return 16 * 0x1p-53 * A_max * B_max * d1 + 0x1p-1000;
+}
+
 /// Bit i is set unless the ray certainly crosses no point of face i (faces[i].v: its corners'
 /// indices; count <= 32): cleared when the filters of two of its edge functions certify opposite
 /// signs, where intersect_without_point finds no crossing either. Branch-free, so that a leaf's
-/// faces are ruled out without the mispredicted branches of one test after another.
+/// faces are ruled out without the mispredicted branches of one test after another, and two
+/// faces at a time: 8 % fewer instructions in first_hits than one at a time (cachegrind,
+/// icosphere 5), half the time in a loop over cached faces (11 against 22 ns a face). Four at a
+/// time (256-bit vectors) was slower on SSE2, where GCC splits them badly, and no faster in an
+/// AVX2 build (the corners' loads, not the arithmetic, bound it).
 template <class FaceRef>
 [[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed(const Ray& ray, const Vec3d* vertices,
                                                                 const FaceRef* faces,
@@ -39,18 +62,24 @@ template <class FaceRef>
   const Vec3d &o = ray.origin, &d = ray.direction;
   const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
   std::uint32_t mask = 0;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const auto& F = faces[i].v;
-    const Vec3d A = vertices[F[0]] - o, B = vertices[F[1]] - o, C = vertices[F[2]] - o;
-    const double A_max = max_norm(A), B_max = max_norm(B), C_max = max_norm(C);
-    const double p_ab = edge_value(d, A, B), e_ab = edge_bound(A_max, B_max, d1);
-    const double p_bc = edge_value(d, B, C), e_bc = edge_bound(B_max, C_max, d1);
-    const double p_ca = edge_value(d, C, A), e_ca = edge_bound(C_max, A_max, d1);
-    const bool positive = (p_ab > e_ab) | (p_bc > e_bc) | (p_ca > e_ca);
-    const bool negative = (p_ab < -e_ab) | (p_bc < -e_bc) | (p_ca < -e_ca);
-    mask |= static_cast<std::uint32_t>(!(positive & negative)) << i;
+  for (std::uint32_t i = 0; i < count; i += 2) {
+    // Lanes past the end repeat the last face; their bits are cleared below.
+    const auto& F0 = faces[i].v;
+    const auto& F1 = faces[std::min(i + 1, count - 1)].v;
+    Double2 X[3][3];  // [corner][axis]: corner − o
+    for (std::size_t c = 0; c < 3; ++c)
+      for (std::size_t k = 0; k < 3; ++k)
+        X[c][k] = Double2{vertices[F0[c]][k], vertices[F1[c]][k]} - o[k];
+    const Double2 A_max = max_norm(X[0]), B_max = max_norm(X[1]), C_max = max_norm(X[2]);
+    const Double2 p_ab = edge_value(d, X[0], X[1]), e_ab = edge_bound(A_max, B_max, d1);
+    const Double2 p_bc = edge_value(d, X[1], X[2]), e_bc = edge_bound(B_max, C_max, d1);
+    const Double2 p_ca = edge_value(d, X[2], X[0]), e_ca = edge_bound(C_max, A_max, d1);
+    const Mask2 positive = (p_ab > e_ab) | (p_bc > e_bc) | (p_ca > e_ca);
+    const Mask2 negative = (p_ab < -e_ab) | (p_bc < -e_bc) | (p_ca < -e_ca);
+    const Mask2 maybe = ~(positive & negative);  // -1 where the face may be crossed
+    mask |= static_cast<std::uint32_t>((maybe[0] & 1) | (maybe[1] & 2)) << i;
   }
-  return mask;
+  return count >= 32 ? mask : mask & ((1u << count) - 1);
 }
 
 /// intersect() without the point: face, t, t_error, entering (point left at zero).
