@@ -81,8 +81,8 @@ F4 step_down(F4 f) {
   const I4 stepped = I4(f) + (f > 0) - ((f < 0) & (f != kMinusInf));
   return F4(f == 0 ? kMinusDenormMin : stepped);
 }
-[[gnu::always_inline]] inline F4 round_down(D4 x) { return step_down(__builtin_convertvector(x, F4)); }
-[[gnu::always_inline]] inline F4 round_up(D4 x) { return -step_down(__builtin_convertvector(-x, F4)); }
+[[gnu::always_inline]] inline F4 round_down(const D4& x) { return step_down(__builtin_convertvector(x, F4)); }
+[[gnu::always_inline]] inline F4 round_up(const D4& x) { return -step_down(__builtin_convertvector(-x, F4)); }
 
 // Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is wrong.
 void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
