@@ -13,7 +13,7 @@
 //
 // Engines (intersect_baselines.hpp): embree, embree-robust (Embree 3, float32), cgal (AABB_tree,
 // Epick). Per mesh it prints:
-//   1. build time (ms, wall clock, the second of two builds), bytes per triangle, Mrays/s of
+//   1. build time (ms, wall clock, the best of --repeat builds after a first), bytes per triangle, Mrays/s of
 //      first_hit on set (a) with 1 and 2 threads (TBB parallel_for over the rays, in a task_arena
 //      of that many threads), the cores the 2-thread pass really got (CPU time / wall time), the
 //      hits on (a), and the same Mrays/s through each engine's batch interface, 512 rays per
@@ -39,6 +39,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -47,6 +48,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -410,17 +412,23 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<Engine>> engines;
     std::vector<EngineResult> results(factories.size());
     for (std::size_t i = 0; i < factories.size(); ++i) {
-      // The build timed is the second, on a fresh engine: the first one in a process (or on a new
-      // Embree device) pays for starting TBB's workers and the allocator's first pages — 5x the
-      // build time at k = 5 — which is not what an application that builds many scenes sees.
+      // The builds timed follow a first one, each on a fresh engine: the first in a process (or
+      // on a new Embree device) pays for starting TBB's workers and the allocator's first pages
+      // — 5x the build time at k = 5 — which is not what an application that builds many scenes
+      // sees. The best of --repeat builds is kept, as for the passes: a single build on this
+      // shared machine was seen 40 % off its best.
       factories[i]()->build(mesh);
-      engines.push_back(factories[i]());
-      Engine& e = *engines[i];
       EngineResult& r = results[i];
+      r.build_ms = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < std::max(opt.repeat, 1); ++b) {
+        std::unique_ptr<Engine> fresh = factories[i]();
+        const auto t0 = Clock::now();
+        fresh->build(mesh);
+        r.build_ms = std::min(r.build_ms, ms_since(t0));
+        if (b + 1 == std::max(opt.repeat, 1)) engines.push_back(std::move(fresh));
+      }
+      Engine& e = *engines[i];
       r.name = e.name();
-      const auto t0 = Clock::now();
-      e.build(mesh);
-      r.build_ms = ms_since(t0);
       r.bytes = e.bytes();
       r.bytes_note = e.bytes_note();
       r.t1 = first_hit_throughput(e, incoherent, 1, opt.repeat, false);
