@@ -21,6 +21,7 @@
 namespace {
 
 using snell::Bvh;
+using snell::BvhOptions;
 using snell::Hit;
 using snell::Ray;
 using snell::TriangleMesh;
@@ -253,6 +254,47 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
   }
   EXPECT_LE(bvh.memory_bytes(), 64 * big.faces.size());
   EXPECT_EQ(bvh.check_bounds(), "");
+}
+
+TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
+  // The build's paths: every subtree split in parallel (parallel_threshold 1), leaves of one face
+  // and of up to 16, and ranges whose centroids all coincide (twelve copies of one triangle: the
+  // median split, then depth-limited leaves). Each tree must contain its faces and answer as a
+  // loop over every face does.
+  TriangleMesh mesh;
+  for (int k = 0; k < 40; ++k) append(mesh, octahedron(0.4, {k * 1.0, 0, 0}));
+  const std::uint32_t base = static_cast<std::uint32_t>(mesh.vertices.size());
+  mesh.vertices.push_back({5.1, -0.5, -0.5});
+  mesh.vertices.push_back({5.1, 0.5, -0.5});
+  mesh.vertices.push_back({5.1, 0, 0.5});
+  for (int copy = 0; copy < 12; ++copy) mesh.faces.push_back({base, base + 1, base + 2});
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 1500; ++i)
+    rays.push_back({{uni(rng) * 45, uni(rng) * 2, uni(rng) * 2}, {uni(rng), uni(rng) * 0.05, uni(rng) * 0.05}});
+  for (const BvhOptions options : {BvhOptions{1, 1}, BvhOptions{16, 1}, BvhOptions{6, 1}, BvhOptions{}}) {
+    const Bvh bvh(mesh, options);
+    ASSERT_EQ(bvh.check_bounds(), "") << options.max_leaf_size;
+    std::vector<std::optional<Hit>> batch(rays.size());
+    bvh.first_hits(rays, batch);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const Ray& ray = rays[i];
+      std::optional<Hit> best;
+      std::size_t count = 0;
+      for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+        const auto h = snell::intersect(ray, mesh, f);
+        if (!h) continue;
+        ++count;
+        if (!best || snell::nearer(ray, mesh, *h, *best)) best = h;
+      }
+      ASSERT_EQ(bool(batch[i]), bool(best)) << options.max_leaf_size << " " << ray;
+      if (best) {
+        EXPECT_EQ(batch[i]->face, best->face) << options.max_leaf_size << " " << ray;
+      }
+      EXPECT_EQ(bvh.all_crossings(ray).size(), count) << options.max_leaf_size << " " << ray;
+    }
+  }
 }
 
 TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
