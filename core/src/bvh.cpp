@@ -232,10 +232,14 @@ struct Builder {
         if (n > 0 && n < count && cost < best) best = cost, best_split = s;
       }
       // Leaf if splitting does not pay. Weights from callgrind instruction counts on
-      // intersect_bench's rays: a certified triangle test costs about 1.5 box tests, and a visit
-      // tests two child boxes; the box weight is raised to 3 (from 2) because that keeps the tree
-      // small (~0.7 binary nodes per face with leaves of up to 6 faces, ~62 bytes per face in all).
-      constexpr double kBoxCost = 3, kTriangleCost = 1.5;
+      // intersect_bench's rays: a face in a leaf costs about one box test now that a leaf's
+      // faces are screened two at a time (1.5 when they were screened one by one; the certified
+      // test runs about once per ray whatever the leaves), and a visit tests two child boxes; the
+      // box weight is raised to 3 (from 2) because that keeps the tree small (0.11 4-wide nodes
+      // per face with leaves of up to 6 faces, ~54 bytes per face in all). From 1.5 to 1.0: 37 %
+      // fewer nodes, 8 bytes per face less, first_hits within 3 % (cachegrind: 3 % more
+      // instructions, 5 % fewer mispredicted branches).
+      constexpr double kBoxCost = 3, kTriangleCost = 1.0;
       const double leaf_cost = kTriangleCost * bounds.half_area() * count;
       if (best_split < 0 || (count <= static_cast<std::uint32_t>(options.max_leaf_size) &&
                              kTriangleCost * best + kBoxCost * bounds.half_area() >= leaf_cost)) {

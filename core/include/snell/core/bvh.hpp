@@ -22,8 +22,8 @@
 // certifies opposite is skipped). The traversal is bound by memory latency
 // on large meshes, so first_hits interleaves up to eight rays (a traversal step of each in turn,
 // each step prefetching what its ray needs next), and first_hit is that loop for one ray.
-// Memory: 128 bytes per node (about 0.17 nodes per face, leaves of up to 6 faces), 16 bytes per
-// face for the leaf copies, plus the mesh itself (12 bytes per face, 24 per vertex): about 62
+// Memory: 128 bytes per node (about 0.11 nodes per face, leaves of up to 6 faces), 16 bytes per
+// face for the leaf copies, plus the mesh itself (12 bytes per face, 24 per vertex): about 54
 // bytes per face for a closed mesh (measured in intersect_bench).
 //
 // Bad input throws snell::InvalidInput: a face index out of range or a non-finite vertex when
