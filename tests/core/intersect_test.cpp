@@ -44,6 +44,23 @@ void append(TriangleMesh& into, const TriangleMesh& part) {
   for (auto f : part.faces) into.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
 }
 
+// What a loop over every face with the certified test finds: the nearest crossing (by the exact
+// nearer) and the number of crossings. The BVH may only prune, so it must find the same.
+struct BruteForce {
+  std::optional<Hit> nearest;
+  std::size_t count = 0;
+};
+BruteForce brute_force(const Ray& ray, const TriangleMesh& mesh) {
+  BruteForce out;
+  for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto h = snell::intersect(ray, mesh, f);
+    if (!h) continue;
+    ++out.count;
+    if (!out.nearest || snell::nearer(ray, mesh, *h, *out.nearest)) out.nearest = h;
+  }
+  return out;
+}
+
 TEST(Intersect, HitsTheInteriorWithCertifiedDistanceAndPoint) {
   const TriangleMesh m{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}};
   const Ray ray{{0.25, 0.25, 1}, {0, 0, -2}};
@@ -236,14 +253,7 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
   std::uniform_real_distribution<double> uni(-1, 1);
   for (int i = 0; i < 3000; ++i) {
     const Ray ray{{uni(rng) * 45, uni(rng) * 2, uni(rng) * 2}, {uni(rng), uni(rng) * 0.05, uni(rng) * 0.05}};
-    std::optional<Hit> best;
-    std::size_t count = 0;
-    for (std::uint32_t f = 0; f < big.faces.size(); ++f) {
-      const auto h = snell::intersect(ray, big, f);
-      if (!h) continue;
-      ++count;
-      if (!best || snell::nearer(ray, big, *h, *best)) best = h;
-    }
+    const auto [best, count] = brute_force(ray, big);
     const auto got = bvh.first_hit(ray);
     ASSERT_EQ(bool(got), bool(best)) << ray;
     if (best) {
@@ -280,14 +290,7 @@ TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
     bvh.first_hits(rays, batch);
     for (std::size_t i = 0; i < rays.size(); ++i) {
       const Ray& ray = rays[i];
-      std::optional<Hit> best;
-      std::size_t count = 0;
-      for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
-        const auto h = snell::intersect(ray, mesh, f);
-        if (!h) continue;
-        ++count;
-        if (!best || snell::nearer(ray, mesh, *h, *best)) best = h;
-      }
+      const auto [best, count] = brute_force(ray, mesh);
       ASSERT_EQ(bool(batch[i]), bool(best)) << options.max_leaf_size << " " << ray;
       if (best) {
         EXPECT_EQ(batch[i]->face, best->face) << options.max_leaf_size << " " << ray;
@@ -323,14 +326,7 @@ TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
       d[axis] = sign * (i % 7 == 0 ? 1e-3 : 1.0);
       if (i % 5 == 0) d[(axis + 1) % 3] = -0.0;  // a negative zero: enters by the box's hi end
       const Ray ray{o, d};
-      std::optional<Hit> best;
-      std::size_t count = 0;
-      for (std::uint32_t f = 0; f < big.faces.size(); ++f) {
-        const auto h = snell::intersect(ray, big, f);
-        if (!h) continue;
-        ++count;
-        if (!best || snell::nearer(ray, big, *h, *best)) best = h;
-      }
+      const auto [best, count] = brute_force(ray, big);
       crossings += count;
       const auto got = bvh.first_hit(ray);
       ASSERT_EQ(bool(got), bool(best)) << offset << " " << ray;
@@ -385,14 +381,7 @@ TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce)
       bvh.first_hits(rays, batch);
       for (std::size_t i = 0; i < rays.size(); ++i) {
         const Ray& ray = rays[i];
-        std::optional<Hit> best;
-        std::size_t count = 0;
-        for (std::uint32_t f = 0; f < mesh->faces.size(); ++f) {
-          const auto h = snell::intersect(ray, *mesh, f);
-          if (!h) continue;
-          ++count;
-          if (!best || snell::nearer(ray, *mesh, *h, *best)) best = h;
-        }
+        const auto [best, count] = brute_force(ray, *mesh);
         crossings += count;
         ASSERT_EQ(bool(batch[i]), bool(best)) << "case " << case_no << " " << ray;
         if (best) {
@@ -427,14 +416,7 @@ TEST(Bvh, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
     for (const Vec3d& v : mesh.vertices) {
       for (const Ray& ray : {Ray{c, v - c}, Ray{v + (v - c), c - v}}) {  // from inside, from outside
         if (ray.direction == Vec3d{0, 0, 0} || !std::isfinite(ray.direction.x)) continue;
-        std::optional<Hit> best;
-        std::size_t count = 0;
-        for (std::uint32_t f = 0; f < mesh.faces.size(); ++f) {
-          const auto h = snell::intersect(ray, mesh, f);
-          if (!h) continue;
-          ++count;
-          if (!best || snell::nearer(ray, mesh, *h, *best)) best = h;
-        }
+        const auto [best, count] = brute_force(ray, mesh);
         crossings += count;
         const auto got = bvh.first_hit(ray);
         ASSERT_EQ(bool(got), bool(best)) << ray;
