@@ -375,7 +375,7 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     box.lo[3] = 0, box.hi[3] = std::bit_cast<float>(static_cast<std::uint32_t>(f));
     new (&prims[f]) Prim{box};  // Prim is trivially destructible: nothing to destroy
   });
-  // Not value-initialised: the nf nodes allowed for are about six times those used, and their
+  // Not value-initialised: the nf nodes allowed for are about nine times those used, and their
   // pages are touched only as nodes are made.
   const std::unique_ptr<Node[]> node_storage(new Node[nf]);
   Builder<Node> builder{prims, options, node_storage.get()};
