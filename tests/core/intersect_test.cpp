@@ -268,9 +268,9 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
 
 TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
   // The build's paths: every subtree split in parallel (parallel_threshold 1), leaves of one face
-  // and of up to 16, and ranges whose centroids all coincide (twelve copies of one triangle: the
-  // median split, then depth-limited leaves). Each tree must contain its faces and answer as a
-  // loop over every face does.
+  // and of up to 16, and ranges whose centroids all coincide (twelve copies of one triangle: no
+  // extent to bin, so median splits down to leaves of one or two). Each tree must contain its
+  // faces and answer as a loop over every face does.
   TriangleMesh mesh;
   for (int k = 0; k < 40; ++k) append(mesh, octahedron(0.4, {k * 1.0, 0, 0}));
   const std::uint32_t base = static_cast<std::uint32_t>(mesh.vertices.size());
