@@ -420,12 +420,13 @@ int main(int argc, char** argv) {
       factories[i]()->build(mesh);
       EngineResult& r = results[i];
       r.build_ms = std::numeric_limits<double>::infinity();
-      for (int b = 0; b < std::max(opt.repeat, 1); ++b) {
+      const int builds = std::max(opt.repeat, 1);
+      for (int b = 0; b < builds; ++b) {
         std::unique_ptr<Engine> fresh = factories[i]();
         const auto t0 = Clock::now();
         fresh->build(mesh);
         r.build_ms = std::min(r.build_ms, ms_since(t0));
-        if (b + 1 == std::max(opt.repeat, 1)) engines.push_back(std::move(fresh));
+        if (b + 1 == builds) engines.push_back(std::move(fresh));  // the last one is traced
       }
       Engine& e = *engines[i];
       r.name = e.name();

@@ -365,11 +365,12 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   };
   const std::unique_ptr<Prim[], Release> prim_storage(std::allocator<Prim>().allocate(nf), Release{nf});
   Prim* const prims = prim_storage.get();
+  const D4 anchor = {anchor_.x, anchor_.y, anchor_.z, 0};
   tbb::parallel_for(std::size_t{0}, nf, [&](std::size_t f) {
     Box box;
     for (std::uint32_t vi : mesh_.faces[f]) {
       const Vec3d& v = mesh_.vertices[vi];
-      const D4 x = D4{v.x, v.y, v.z, 0} - D4{anchor_.x, anchor_.y, anchor_.z, 0};
+      const D4 x = D4{v.x, v.y, v.z, 0} - anchor;
       box.grow(round_down(x), round_up(x));
     }
     box.lo[3] = 0, box.hi[3] = std::bit_cast<float>(static_cast<std::uint32_t>(f));

@@ -177,11 +177,11 @@ using V4 = double __attribute__((vector_size(32)));
 // Lane k gets query q[index[k]]. Four lanes at a time: for each pair of fields, the four
 // queries' 16-byte halves that hold them are loaded two to a vector (rays 0 and 2, rays 1 and 3;
 // the upper half straight from memory, one vinsertf128), and two unpack shuffles make the two
-// columns: per four lanes, 16 half-vector loads, 8 shuffles and 8 stores. The kernel loop reading its inputs from the queries
-// in place took 64 loads and 56 shuffles per eight lanes on AVX-512 (GCC emits no gathers
-// there), on the port its arithmetic needs too. A first form, whole 64-byte queries transposed
-// 8 × 8 by 24 shuffles, suited AVX-512 but GCC lowered it for AVX2 into scalar moves through the
-// stack (a third of the batch's time on a Zen 3 EPYC).
+// columns: per four lanes, 16 half-vector loads, 8 shuffles and 8 stores. The kernel loop
+// reading its inputs from the queries in place took 64 loads and 56 shuffles per eight lanes on
+// AVX-512 (GCC emits no gathers there), on the port its arithmetic needs too. A first form,
+// whole 64-byte queries transposed 8 × 8 by 24 shuffles, suited AVX-512 but GCC lowered it for
+// AVX2 into scalar moves through the stack (a third of the batch's time on a Zen 3 EPYC).
 [[gnu::always_inline]] inline void stage_lanes(const RefractionQuery* q, const std::size_t* index, std::size_t m,
                                               QueryLanes& s) {
   std::size_t k = 0;

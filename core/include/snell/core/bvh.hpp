@@ -7,9 +7,9 @@
 // Build: binned surface-area heuristic (up to 16 bins on centroids, along the axis of largest
 // extent), 4-wide nodes made directly as the splits are made (a node's range split in two, then
 // the child of largest area that SAH splits replaced by its two halves until there are four),
-// subtrees built in parallel with TBB. Boxes are
-// stored in float relative to an anchor (the centre of the vertices' box), rounded outward, so they
-// contain their faces exactly and stay tight however far the mesh lies from the origin.
+// subtrees built in parallel with TBB. Boxes are stored in float relative to an anchor (the
+// centre of the vertices' box), rounded outward, so they contain their faces exactly and stay
+// tight however far the mesh lies from the origin.
 // Traversal: SSE2 slab tests in double, four boxes per node, the ray's origin bracketed against
 // the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
 // because of rounding: the tree only prunes, and every decision about a face — crossed or not,
