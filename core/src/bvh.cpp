@@ -12,6 +12,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <algorithm>
 #include <bit>
@@ -69,6 +72,24 @@ struct Box {
 // ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into libm, had
 // about a quarter of the collapse's perf samples, and the scalar steps' branches a tenth of the
 // build.
+// Asks the kernel to back a vector's storage with 2 MB pages, before its elements are written
+// (pages already touched stay 4 KB). The traversal reads nodes and leaf copies at random, and
+// icosphere 8's (40 MB) are far beyond the 8 MB that the TLB maps in 4 KB pages: advised,
+// first_hits there ran 4–17 % faster (bvh_profile, alternating rounds). The vertices, copied
+// into advised storage too, gained nothing measurable (their loads are prefetched a round
+// ahead), so the mesh is left as it is. A hint: where it is refused or the system has no
+// transparent huge pages, nothing changes. Only the 2 MB-aligned interior is advised.
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = (begin + n * sizeof(T)) & ~(kHuge - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#endif
+}
+
 using D4 = double __attribute__((vector_size(32)));
 F4 step_down(F4 f) {
   constexpr F4 kMinusInf = {-Box::kInf, -Box::kInf, -Box::kInf, -Box::kInf};
@@ -395,7 +416,9 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     }
     node.count[0] = static_cast<std::uint32_t>(nf);
   }
+  reserve_huge(nodes_, builder.next_node.load());
   nodes_.assign(node_storage.get(), node_storage.get() + builder.next_node.load());
+  reserve_huge(leaf_faces_, nf);
   leaf_faces_.resize(nf);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
