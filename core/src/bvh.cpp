@@ -488,14 +488,16 @@ struct SlabRay {
 SlabRay slab_ray(const Ray& ray, const Vec3d& anchor) {
   SlabRay r;
   for (std::size_t i = 0; i < 3; ++i) {
-    r.inv[i] = 1 / ray.direction[i];  // ±inf for a zero component
-    r.near[i] = r.inv[i] < 0 ? 1 : 0;
-    const double oc = ray.origin[i] - anchor[i], slack = 2 * u * std::fabs(oc);
-    const double up = oc + slack, down = oc - slack;
-    // A zero direction component (+0: inv = +inf, enters by lo; -0: inv = -inf, by hi) pairs
-    // like a positive (negative) one, which keeps the pairing above.
-    r.o_near[i] = r.near[i] ? down : up;
-    r.o_far[i] = r.near[i] ? up : down;
+    r.inv[i] = 1 / ray.direction[i];  // ±inf for a zero component, never ±0 or NaN
+    r.near[i] = std::signbit(r.inv[i]) ? 1 : 0;
+    const double oc = ray.origin[i] - anchor[i];
+    // The bracket's end on the near side: oc + 2u|oc| (up) entering by lo, oc - 2u|oc| (down)
+    // by hi. By the sign, not a branch: the direction's signs are random, and a branch here
+    // mispredicted 1.5 times a ray. A zero direction component (+0: inv = +inf, enters by lo;
+    // -0: inv = -inf, by hi) pairs like a positive (negative) one, which keeps the pairing above.
+    const double slack = std::copysign(2 * u * std::fabs(oc), r.inv[i]);
+    r.o_near[i] = oc + slack;
+    r.o_far[i] = oc - slack;
   }
   r.t_min = ray.t_min;
   return r;
