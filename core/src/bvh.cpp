@@ -535,13 +535,15 @@ template <class NodeT>
       t1[h] = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(b[h], of), inv), t1[h]);
     }
   }
-  const __m128d zero = _mm_setzero_pd(), shrink = _mm_set1_pd(kShrink), grow = _mm_set1_pd(kGrow);
+  const __m128d shrink = _mm_set1_pd(kShrink), grow = _mm_set1_pd(kGrow);
   const __m128d tmin = _mm_set1_pd(r.t_min), tmax = _mm_set1_pd(t_bound);
   unsigned mask = 0;
   for (std::size_t h = 0; h < 2; ++h) {
-    const __m128d p0 = _mm_cmpgt_pd(t0[h], zero), p1 = _mm_cmpgt_pd(t1[h], zero);
-    __m128d e = _mm_mul_pd(t0[h], _mm_or_pd(_mm_and_pd(p0, shrink), _mm_andnot_pd(p0, grow)));
-    __m128d x = _mm_mul_pd(t1[h], _mm_or_pd(_mm_and_pd(p1, grow), _mm_andnot_pd(p1, shrink)));
+    // Widened by the sign without selecting by it: the smaller of t0 (1 − 2γ3) and t0 (1 + 2γ3)
+    // is the one the sign picks (both alike for ±inf and 0; t0 and t1 are never NaN: the max and
+    // min above return the running value when a slab's is NaN), and so the larger for t1.
+    __m128d e = _mm_min_pd(_mm_mul_pd(t0[h], shrink), _mm_mul_pd(t0[h], grow));
+    __m128d x = _mm_max_pd(_mm_mul_pd(t1[h], grow), _mm_mul_pd(t1[h], shrink));
     e = _mm_max_pd(e, tmin);
     x = _mm_min_pd(x, tmax);
     mask |= static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(e, x))) << (2 * h);
