@@ -635,11 +635,12 @@ template <class LeafFaceT>
 template <class LeafFaceT, class Visit>
 [[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, const LeafFaceT* faces, std::uint32_t count,
                                               const Vec3d* vertices, Visit&& visit) {
-  std::uint32_t maybe = 0;
-  for (std::uint32_t f = 0; f < count; ++f) {
-    if (f % 32 == 0)
-      maybe = detail::faces_maybe_crossed(ray, vertices, faces + f, std::min<std::uint32_t>(32, count - f));
-    if (((maybe >> (f % 32)) & 1) != 0 && visit(faces[f])) return true;
+  // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
+  // faces and a test of each one's bit mispredicted three times a ray.
+  for (std::uint32_t base = 0; base < count; base += 32) {
+    std::uint32_t maybe = detail::faces_maybe_crossed(ray, vertices, faces + base, std::min<std::uint32_t>(32, count - base));
+    for (; maybe != 0; maybe &= maybe - 1)
+      if (visit(faces[base + static_cast<std::uint32_t>(std::countr_zero(maybe))])) return true;
   }
   return false;
 }
