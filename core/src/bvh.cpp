@@ -584,37 +584,103 @@ struct Entry {
 };
 constexpr std::size_t kStackSize = 3 * kMaxDepth + 8;
 
+// Fetches what popping entry e will need: a leaf's copies of its faces, or a node, two lines of
+// each, the address selected without a branch (which mispredicted twice a ray). In integers:
+// of the two addresses, the one not taken may lie outside its array.
+template <class NodeT, class LeafFaceT>
+[[gnu::always_inline]] inline void prefetch_entry(const Entry& e, const NodeT* nodes, const LeafFaceT* leaf_faces) {
+  const std::uintptr_t first = e.first, leaf = std::uintptr_t{0} - std::uintptr_t{e.count > 0};
+  const std::uintptr_t node = reinterpret_cast<std::uintptr_t>(nodes) + first * sizeof(NodeT);
+  const std::uintptr_t faces = reinterpret_cast<std::uintptr_t>(leaf_faces) + first * sizeof(LeafFaceT);
+  const std::uintptr_t line = (faces & leaf) | (node & ~leaf);
+  __builtin_prefetch(reinterpret_cast<const void*>(line));
+  __builtin_prefetch(reinterpret_cast<const void*>(line + 64));
+}
+
+// The order to push a node's four children in, farthest entry first, from six comparisons of
+// their entry distances: bit 0-3 of the index say t0 > t1, t1 > t2, t2 > t3, t3 > t0, bits 4-5
+// t0 > t2, t1 > t3. Each pair's farther child is the one its bit names, or the other when the
+// bit is clear (so on a tie the other); the children are ordered by how many pairs they are
+// farther in, ties by slot. Entry k (2 bits each, farthest in the lowest) is the slot to push
+// k-th. For distinct distances this is their exact order; for ties, some order, every slot once.
+constexpr std::array<std::uint8_t, 64> make_push_orders() {
+  std::array<std::uint8_t, 64> orders{};
+  constexpr int pairs[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
+  for (unsigned bits = 0; bits < 64; ++bits) {
+    int wins[4] = {0, 0, 0, 0};
+    for (unsigned p = 0; p < 6; ++p) ++wins[(bits >> p) & 1 ? pairs[p][0] : pairs[p][1]];
+    int slot[4] = {0, 1, 2, 3};
+    for (int i = 1; i < 4; ++i)  // by wins, descending; a stable sort keeps the slot order
+      for (int j = i; j > 0 && wins[slot[j - 1]] < wins[slot[j]]; --j) std::swap(slot[j - 1], slot[j]);
+    orders[bits] = static_cast<std::uint8_t>(slot[0] | slot[1] << 2 | slot[2] << 4 | slot[3] << 6);
+  }
+  return orders;
+}
+constexpr std::array<std::uint8_t, 64> kPushOrders = make_push_orders();
+// Checked when compiling: every entry is an order of the four slots, and for each of the 24
+// ways to give four distinct distances to the slots, the entry their comparisons index lists
+// the slots by distance, farthest first.
+constexpr bool push_orders_are_exact() {
+  for (std::uint8_t order : kPushOrders) {
+    unsigned seen = 0;
+    for (int k = 0; k < 4; ++k) seen |= 1u << ((order >> (2 * k)) & 3);
+    if (seen != 0xf) return false;
+  }
+  int t[4] = {0, 1, 2, 3};  // t[s]: slot s's distance; every permutation in turn
+  for (int p = 0; p < 24; ++p) {
+    const auto gt = [&](int i, int j) { return unsigned{t[i] > t[j]}; };
+    const unsigned bits = gt(0, 1) | gt(1, 2) << 1 | gt(2, 3) << 2 | gt(3, 0) << 3 | gt(0, 2) << 4 | gt(1, 3) << 5;
+    for (int k = 0; k < 4; ++k)
+      if (t[(kPushOrders[bits] >> (2 * k)) & 3] != 3 - k) return false;
+    // The next permutation (in lexicographic order, as std::next_permutation).
+    int i = 2;
+    while (i >= 0 && t[i] > t[i + 1]) --i;
+    if (i < 0) break;
+    int j = 3;
+    while (t[j] < t[i]) --j;
+    std::swap(t[i], t[j]);
+    for (int a = i + 1, b = 3; a < b; ++a, --b) std::swap(t[a], t[b]);
+  }
+  return true;
+}
+static_assert(push_orders_are_exact());
+
 // Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
-// popped next), each with what it will need fetched: the traversal is bound by memory latency
-// (perf: most samples on the first load of a node or of a leaf's faces), not by arithmetic.
+// popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
+// and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
+// times a ray (cachegrind, icosphere 5). The order comes from kPushOrders (the distances
+// compared in float: rounding keeps their order or makes two equal); all four children are
+// written in that order, the stack top moving past the met ones only.
 template <class NodeT, class LeafFaceT>
 [[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
                                                  const NodeT* nodes, const LeafFaceT* leaf_faces,
                                                  Entry* stack, std::size_t& top) {
-  double t[4];
+  alignas(16) double t[4];
   unsigned mask = box_hits(n, r, t_bound, t);
-  Entry hit[4];
-  std::size_t m = 0;
-  for (; mask != 0; mask &= mask - 1) {  // insertion sort by t_enter, farthest first
-    const auto s = static_cast<std::size_t>(std::countr_zero(mask));
-    const Entry x{n.first[s], n.count[s], t[s]};
-    // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
-    // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
-    if (x.count == 0 && x.first == 0) continue;
-    std::size_t j = m++;
-    for (; j > 0 && hit[j - 1].t_enter < x.t_enter; --j) hit[j] = hit[j - 1];
-    hit[j] = x;
+  // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
+  // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
+  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
+  // In float, so that one SSE comparison makes four of the six.
+#if defined(__SSE2__)
+  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(_mm_load_pd(&t[0])), _mm_cvtpd_ps(_mm_load_pd(&t[2])));
+  const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
+  const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
+#else
+  const float f[4] = {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]),
+                      static_cast<float>(t[3])};
+  const unsigned next = unsigned{f[0] > f[1]} | unsigned{f[1] > f[2]} << 1 | unsigned{f[2] > f[3]} << 2 |
+                        unsigned{f[3] > f[0]} << 3;
+  const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
+#endif
+  unsigned order = kPushOrders[next | (across & 3) << 4];
+  for (std::size_t k = 0; k < 4; ++k, order >>= 2) {
+    const unsigned s = order & 3;
+    stack[top] = Entry{n.first[s], n.count[s], t[s]};
+    top += (mask >> s) & 1;
   }
-  for (std::size_t j = 0; j < m; ++j) {
-    if (hit[j].count > 0) {  // a leaf's copies of its faces: the first and the last line
-      __builtin_prefetch(&leaf_faces[hit[j].first]);
-      __builtin_prefetch(&leaf_faces[hit[j].first + hit[j].count - 1]);
-    } else {
-      __builtin_prefetch(&nodes[hit[j].first]);
-      __builtin_prefetch(reinterpret_cast<const char*>(&nodes[hit[j].first]) + 64);
-    }
-    stack[top++] = hit[j];
-  }
+  // The nearest met child's lines are fetched now (if none was met, the entry below's again, or
+  // the first written's: harmless); the others' as the entry below each is popped.
+  prefetch_entry(stack[top - (top > 0)], nodes, leaf_faces);
 }
 
 // The vertex loads of a leaf's faces are each a likely cache miss: issued for all of them (up to
@@ -661,6 +727,7 @@ void Bvh::traverse(const Ray& ray, Visit&& visit) const {
   stack[top++] = {0, 0, ray.t_min};
   while (top > 0) {
     const Entry e = stack[--top];
+    prefetch_entry(stack[top - (top > 0)], nodes_.data(), leaf_faces_.data());  // the next
     if (e.count > 0) {
       prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
       if (visit_leaf(ray, &leaf_faces_[e.first], e.count, mesh_.vertices.data(), visit)) return;
@@ -751,6 +818,7 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
       while (l.top > 0 && !stepped) {
         const Entry e = l.stack[--l.top];
         if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
+        prefetch_entry(l.stack[l.top - (l.top > 0)], nodes_.data(), leaf_faces_.data());  // the next
         if (e.count > 0) {
           prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
           l.leaf_first = e.first, l.leaf_count = e.count;

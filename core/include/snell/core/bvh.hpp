@@ -14,7 +14,8 @@
 // the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
 // because of rounding: the tree only prunes, and every decision about a face — crossed or not,
 // which crossing is nearer — is the exact one of intersect.hpp. Children are visited near to
-// far, and a box entered beyond the current hit's upper bound (t + t_error) is dropped. A leaf's
+// far, pushed without branches in an order looked up from their entry distances' comparisons,
+// and a box entered beyond the current hit's upper bound (t + t_error) is dropped. A leaf's
 // faces are copied in leaf order (corner indices and face index, 16 bytes), so that a leaf loads
 // its vertices directly rather than through a face order and the mesh's face array, and it
 // issues all its vertex loads before its first test; its faces are then screened in one
