@@ -645,6 +645,39 @@ constexpr bool push_orders_are_exact() {
 }
 static_assert(push_orders_are_exact());
 
+// Where each child goes, for an order index (6 bits, above) and the met children's mask (4 bits,
+// above them): bits 3s..3s+2 give child s's place above the stack top (the met in kPushOrders'
+// order, farthest at 0; an unmet child 4, a scratch place above them), bits 12-14 how many met.
+constexpr std::array<std::uint16_t, 1024> make_push_places() {
+  std::array<std::uint16_t, 1024> places{};
+  for (unsigned index = 0; index < 1024; ++index) {
+    const unsigned order = kPushOrders[index & 63], met = index >> 6;
+    unsigned place[4] = {4, 4, 4, 4}, m = 0;
+    for (unsigned k = 0; k < 4; ++k) {
+      const unsigned s = (order >> (2 * k)) & 3;
+      if ((met >> s) & 1) place[s] = m++;
+    }
+    places[index] = static_cast<std::uint16_t>(place[0] | place[1] << 3 | place[2] << 6 | place[3] << 9 | m << 12);
+  }
+  return places;
+}
+constexpr std::array<std::uint16_t, 1024> kPushPlaces = make_push_places();
+// Checked when compiling: for every entry, the met children take the places 0 .. m - 1, each
+// once, in kPushOrders' order, and the unmet the scratch place.
+constexpr bool push_places_follow_the_orders() {
+  for (unsigned index = 0; index < 1024; ++index) {
+    const unsigned order = kPushOrders[index & 63], met = index >> 6, places = kPushPlaces[index];
+    unsigned next_place = 0;
+    for (unsigned k = 0; k < 4; ++k) {
+      const unsigned s = (order >> (2 * k)) & 3, place = (places >> (3 * s)) & 7;
+      if (place != (((met >> s) & 1) ? next_place++ : 4)) return false;
+    }
+    if (places >> 12 != next_place) return false;
+  }
+  return true;
+}
+static_assert(push_places_follow_the_orders());
+
 // Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
 // popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
 // and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
@@ -659,25 +692,35 @@ template <class NodeT, class LeafFaceT>
   unsigned mask = box_hits(n, r, t_bound, t);
   // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
   // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
-  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
-  // In float, so that one SSE comparison makes four of the six.
+  // The distances are compared in float, so that one SSE comparison makes four of the six.
 #if defined(__SSE2__)
-  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(_mm_load_pd(&t[0])), _mm_cvtpd_ps(_mm_load_pd(&t[2])));
+  const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
+  const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
+  mask &= ~static_cast<unsigned>(
+      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), _mm_setzero_si128()))));
+  const __m128d t01 = _mm_load_pd(&t[0]), t23 = _mm_load_pd(&t[2]);
+  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(t01), _mm_cvtpd_ps(t23));
   const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
   const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
+  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
+  // The four entries {first, count, t_enter} made in registers and each stored to its place.
+  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 4 && offsetof(Entry, t_enter) == 8);
+  const __m128i fc01 = _mm_unpacklo_epi32(first, count), fc23 = _mm_unpackhi_epi32(first, count);
+  const __m128i entry[4] = {_mm_unpacklo_epi64(fc01, _mm_castpd_si128(t01)), _mm_unpackhi_epi64(fc01, _mm_castpd_si128(t01)),
+                            _mm_unpacklo_epi64(fc23, _mm_castpd_si128(t23)), _mm_unpackhi_epi64(fc23, _mm_castpd_si128(t23))};
+  for (std::size_t s = 0; s < 4; ++s)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + ((places >> (3 * s)) & 7)]), entry[s]);
 #else
+  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
   const float f[4] = {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]),
                       static_cast<float>(t[3])};
   const unsigned next = unsigned{f[0] > f[1]} | unsigned{f[1] > f[2]} << 1 | unsigned{f[2] > f[3]} << 2 |
                         unsigned{f[3] > f[0]} << 3;
   const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
+  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
+  for (std::size_t s = 0; s < 4; ++s) stack[top + ((places >> (3 * s)) & 7)] = Entry{n.first[s], n.count[s], t[s]};
 #endif
-  unsigned order = kPushOrders[next | (across & 3) << 4];
-  for (std::size_t k = 0; k < 4; ++k, order >>= 2) {
-    const unsigned s = order & 3;
-    stack[top] = Entry{n.first[s], n.count[s], t[s]};
-    top += (mask >> s) & 1;
-  }
+  top += places >> 12;
   // The nearest met child's lines are fetched now (if none was met, the entry below's again, or
   // the first written's: harmless); the others' as the entry below each is popped.
   prefetch_entry(stack[top - (top > 0)], nodes, leaf_faces);
