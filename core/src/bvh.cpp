@@ -682,8 +682,9 @@ static_assert(push_places_follow_the_orders());
 // popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
 // and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
 // times a ray (cachegrind, icosphere 5). The order comes from kPushOrders (the distances
-// compared in float: rounding keeps their order or makes two equal); all four children are
-// written in that order, the stack top moving past the met ones only.
+// compared in float: rounding keeps their order or makes two equal), each child's place from
+// kPushPlaces; all four children are written, the unmet ones to a scratch place above the met,
+// and the stack top moves past the met ones only.
 template <class NodeT, class LeafFaceT>
 [[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
                                                  const NodeT* nodes, const LeafFaceT* leaf_faces,
