@@ -61,17 +61,6 @@ struct Box {
   }
 };
 
-// Float bounds that certainly contain x, lane by lane: the nearest float, then one float ulp
-// outward. Always stepping (rather than comparing the float with x first) costs a ulp of slack
-// but no branch, and does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3
-// has been seen to drop that rounding when vectorising (here the rounding is one explicit vector
-// conversion). The step (at least half a float ulp of x beyond the nearest float) also covers the
-// rounding of x itself when x is a double difference (u |x|, 2^29 times smaller):
-// round_down(fl(v - c)) <= v - c exactly. The step is taken on the float's bits (the next float
-// toward -inf or +inf; from ±0 the smallest subnormal; ±inf, for an x beyond FLT_MAX, steps to
-// ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into libm, had
-// about a quarter of the collapse's perf samples, and the scalar steps' branches a tenth of the
-// build.
 // Asks the kernel to back a vector's storage with 2 MB pages, before its elements are written
 // (pages already touched stay 4 KB). The traversal reads nodes and leaf copies at random, and
 // icosphere 8's (40 MB) are far beyond the 8 MB that the TLB maps in 4 KB pages: advised,
@@ -90,6 +79,17 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
 #endif
 }
 
+// Float bounds that certainly contain x, lane by lane: the nearest float, then one float ulp
+// outward. Always stepping (rather than comparing the float with x first) costs a ulp of slack
+// but no branch, and does not depend on (double)(float)x being evaluated as written: GCC 12 at -O3
+// has been seen to drop that rounding when vectorising (here the rounding is one explicit vector
+// conversion). The step (at least half a float ulp of x beyond the nearest float) also covers the
+// rounding of x itself when x is a double difference (u |x|, 2^29 times smaller):
+// round_down(fl(v - c)) <= v - c exactly. The step is taken on the float's bits (the next float
+// toward -inf or +inf; from ±0 the smallest subnormal; ±inf, for an x beyond FLT_MAX, steps to
+// ±FLT_MAX inward only where that is still outward of x): std::nextafter, a call into libm, had
+// about a quarter of the collapse's perf samples, and the scalar steps' branches a tenth of the
+// build.
 using D4 = double __attribute__((vector_size(32)));
 F4 step_down(F4 f) {
   constexpr F4 kMinusInf = {-Box::kInf, -Box::kInf, -Box::kInf, -Box::kInf};
