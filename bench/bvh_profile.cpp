@@ -1,13 +1,15 @@
 // bvh_profile — snell's Bvh alone, for perf and quick iteration (intersect_bench runs every engine
 // and the robustness sets; this runs one query loop and nothing else).
 //
-//   bvh_profile [K] [RAYS] [REPEAT] [OFFSET] [single|batch]
+//   bvh_profile [K] [RAYS] [REPEAT] [OFFSET] [single|batch] [DISTINCT]
 //
 // Builds icosphere(K) (default 7) translated by (OFFSET, OFFSET, OFFSET) (default 0), traces RAYS
 // (default 10^6) of intersect_bench's incoherent set (a), moved by the same offset, with first_hit
 // on one thread REPEAT times (default 3), and prints the best of five build times, bytes per triangle, Mrays/s of
 // each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
-// one first_hits call, single with one first_hit call per ray.
+// one first_hits call, single with one first_hit call per ray. DISTINCT (default: all) traces
+// only the first DISTINCT rays, cycled to make RAYS: with 1, every branch is predicted and every
+// load hits the cache, which measures how far the instructions alone bound the traversal.
 #include "ray_sets.hpp"
 
 #include <snell/core/bvh.hpp>
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
   const int repeat = argc > 3 ? std::atoi(argv[3]) : 3;
   const double s = argc > 4 ? std::atof(argv[4]) : 0.0;
   const bool batch = argc <= 5 || std::string(argv[5]) != "single";
+  const std::size_t distinct = argc > 6 ? std::strtoull(argv[6], nullptr, 10) : 0;
   snell::TriangleMesh mesh = snell::icosphere(k);
   for (snell::Vec3d& v : mesh.vertices) v = v + snell::Vec3d{s, s, s};
   double build_ms = 1e300;  // the best of five builds, the machine being shared
@@ -44,6 +47,8 @@ int main(int argc, char** argv) {
               static_cast<double>(bvh.memory_bytes()) / static_cast<double>(mesh.faces.size()));
   std::vector<snell::bench::Ray> rays = snell::bench::incoherent_rays(n);
   for (auto& r : rays) r.o = r.o + snell::Vec3d{s, s, s};
+  if (distinct > 0)
+    for (std::size_t i = distinct; i < rays.size(); ++i) rays[i] = rays[i % distinct];
   for (int pass = 0; pass < repeat; ++pass) {
     snell::exactness_counters() = {};
     std::size_t hits = 0;
