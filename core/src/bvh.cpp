@@ -584,11 +584,15 @@ struct Entry {
 };
 constexpr std::size_t kStackSize = 3 * kMaxDepth + 8;
 
-// Fetches what popping entry e will need: a leaf's copies of its faces, or a node, two lines of
-// each, the address selected without a branch (which mispredicted twice a ray). In integers:
-// of the two addresses, the one not taken may lie outside its array.
+// Fetches what popping the top entry of a stack of top entries will need: a leaf's copies of its
+// faces, or a node, two lines of each, the address selected without a branch (which mispredicted
+// twice a ray). In integers: of the two addresses, the one not taken may lie outside its array.
+// On an empty stack, stack[0] (always written: the root's entry, or one popped): a harmless
+// fetch, and again no branch.
 template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline void prefetch_entry(const Entry& e, const NodeT* nodes, const LeafFaceT* leaf_faces) {
+[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top, const NodeT* nodes,
+                                                const LeafFaceT* leaf_faces) {
+  const Entry& e = stack[top - (top > 0)];
   const std::uintptr_t first = e.first, leaf = std::uintptr_t{0} - std::uintptr_t{e.count > 0};
   const std::uintptr_t node = reinterpret_cast<std::uintptr_t>(nodes) + first * sizeof(NodeT);
   const std::uintptr_t faces = reinterpret_cast<std::uintptr_t>(leaf_faces) + first * sizeof(LeafFaceT);
@@ -722,9 +726,9 @@ template <class NodeT, class LeafFaceT>
   for (std::size_t s = 0; s < 4; ++s) stack[top + ((places >> (3 * s)) & 7)] = Entry{n.first[s], n.count[s], t[s]};
 #endif
   top += places >> 12;
-  // The nearest met child's lines are fetched now (if none was met, the entry below's again, or
-  // the first written's: harmless); the others' as the entry below each is popped.
-  prefetch_entry(stack[top - (top > 0)], nodes, leaf_faces);
+  // The nearest met child's lines are fetched now (if none was met, the entry below's again:
+  // harmless); the others' as the entry below each is popped.
+  prefetch_top(stack, top, nodes, leaf_faces);
 }
 
 // The vertex loads of a leaf's faces are each a likely cache miss: issued for all of them (up to
@@ -771,7 +775,7 @@ void Bvh::traverse(const Ray& ray, Visit&& visit) const {
   stack[top++] = {0, 0, ray.t_min};
   while (top > 0) {
     const Entry e = stack[--top];
-    prefetch_entry(stack[top - (top > 0)], nodes_.data(), leaf_faces_.data());  // the next
+    prefetch_top(stack.data(), top, nodes_.data(), leaf_faces_.data());
     if (e.count > 0) {
       prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
       if (visit_leaf(ray, &leaf_faces_[e.first], e.count, mesh_.vertices.data(), visit)) return;
@@ -862,7 +866,7 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
       while (l.top > 0 && !stepped) {
         const Entry e = l.stack[--l.top];
         if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
-        prefetch_entry(l.stack[l.top - (l.top > 0)], nodes_.data(), leaf_faces_.data());  // the next
+        prefetch_top(l.stack, l.top, nodes_.data(), leaf_faces_.data());
         if (e.count > 0) {
           prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
           l.leaf_first = e.first, l.leaf_count = e.count;
