@@ -20,6 +20,12 @@ snell_add_library(core
   PUBLIC_DEPS Threads::Threads
   PRIVATE_DEPS gmpxx gmp mpfr TBB::tbb)
 
+# Every certified filter's error bound (edge functions, slab tests, orientations) is derived for
+# operations rounded as written: no contraction into FMAs anywhere in core, also where a source
+# is compiled for an instruction set that has them (the BVH's x86-64-v3 traversal, a user's
+# -march=native), which GCC would otherwise do by default in gnu++ modes.
+target_compile_options(snell_core PRIVATE -ffp-contract=off)
+
 # The refraction kernel (src/refraction_kernel.hpp) is pair (double + correction) arithmetic: its error-free
 # transformations need every operation rounded as written, so no contraction into FMAs (also
 # what makes its target clones bit-identical); its square roots take non-negative arguments
