@@ -42,9 +42,9 @@ int main(int argc, char** argv) {
     build_ms = std::min(build_ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
   const snell::Bvh bvh(mesh);
-  std::printf("icosphere %d (%zu faces), offset %g: build %.1f ms, %zu nodes, %.1f bytes/triangle\n", k,
+  std::printf("icosphere %d (%zu faces), offset %g: build %.1f ms, %zu nodes, %.1f bytes/triangle, %s traversal\n", k,
               mesh.faces.size(), s, build_ms, bvh.node_count(),
-              static_cast<double>(bvh.memory_bytes()) / static_cast<double>(mesh.faces.size()));
+              static_cast<double>(bvh.memory_bytes()) / static_cast<double>(mesh.faces.size()), bvh.traversal_isa());
   std::vector<snell::bench::Ray> rays = snell::bench::incoherent_rays(n);
   for (auto& r : rays) r.o = r.o + snell::Vec3d{s, s, s};
   if (distinct > 0)

@@ -12,6 +12,14 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The queries' loops are compiled a second time for x86-64-v3 (AVX2) where GCC targets x86-64
+// (bvh_traversal.inc); Clang and other targets have the baseline loops only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define SNELL_BVH_HAS_V3 1
+#include <immintrin.h>
+#else
+#define SNELL_BVH_HAS_V3 0
+#endif
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -354,6 +362,10 @@ struct Builder {
 
 Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) {
   validate_mesh_arrays(mesh_, "Bvh");
+#if SNELL_BVH_HAS_V3
+  __builtin_cpu_init();  // also when a Bvh is built before main, as a static's constructor
+  use_avx2_ = options.allow_avx2 && __builtin_cpu_supports("x86-64-v3");
+#endif
   const std::size_t nf = mesh_.faces.size();
   if (nf >= std::numeric_limits<std::uint32_t>::max() / 2)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index");
@@ -682,55 +694,6 @@ constexpr bool push_places_follow_the_orders() {
 }
 static_assert(push_places_follow_the_orders());
 
-// Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
-// popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
-// and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
-// times a ray (cachegrind, icosphere 5). The order comes from kPushOrders (the distances
-// compared in float: rounding keeps their order or makes two equal), each child's place from
-// kPushPlaces; all four children are written, the unmet ones to a scratch place above the met,
-// and the stack top moves past the met ones only.
-template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
-                                                 const NodeT* nodes, const LeafFaceT* leaf_faces,
-                                                 Entry* stack, std::size_t& top) {
-  alignas(16) double t[4];
-  unsigned mask = box_hits(n, r, t_bound, t);
-  // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
-  // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
-  // The distances are compared in float, so that one SSE comparison makes four of the six.
-#if defined(__SSE2__)
-  const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
-  const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
-  mask &= ~static_cast<unsigned>(
-      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), _mm_setzero_si128()))));
-  const __m128d t01 = _mm_load_pd(&t[0]), t23 = _mm_load_pd(&t[2]);
-  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(t01), _mm_cvtpd_ps(t23));
-  const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
-  const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
-  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
-  // The four entries {first, count, t_enter} made in registers and each stored to its place.
-  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 4 && offsetof(Entry, t_enter) == 8);
-  const __m128i fc01 = _mm_unpacklo_epi32(first, count), fc23 = _mm_unpackhi_epi32(first, count);
-  const __m128i entry[4] = {_mm_unpacklo_epi64(fc01, _mm_castpd_si128(t01)), _mm_unpackhi_epi64(fc01, _mm_castpd_si128(t01)),
-                            _mm_unpacklo_epi64(fc23, _mm_castpd_si128(t23)), _mm_unpackhi_epi64(fc23, _mm_castpd_si128(t23))};
-  for (std::size_t s = 0; s < 4; ++s)
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + ((places >> (3 * s)) & 7)]), entry[s]);
-#else
-  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
-  const float f[4] = {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]),
-                      static_cast<float>(t[3])};
-  const unsigned next = unsigned{f[0] > f[1]} | unsigned{f[1] > f[2]} << 1 | unsigned{f[2] > f[3]} << 2 |
-                        unsigned{f[3] > f[0]} << 3;
-  const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
-  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
-  for (std::size_t s = 0; s < 4; ++s) stack[top + ((places >> (3 * s)) & 7)] = Entry{n.first[s], n.count[s], t[s]};
-#endif
-  top += places >> 12;
-  // The nearest met child's lines are fetched now (if none was met, the entry below's again:
-  // harmless); the others' as the entry below each is popped.
-  prefetch_top(stack, top, nodes, leaf_faces);
-}
-
 // The vertex loads of a leaf's faces are each a likely cache miss: issued for all of them (up to
 // 8 faces) before the first test needs one.
 template <class LeafFaceT>
@@ -761,28 +724,36 @@ template <class LeafFaceT, class Visit>
 
 }  // namespace
 
-// Visits the faces of every leaf whose box the ray may meet in (t_min, t_max], near to far;
-// visit(face) may return true to stop (any hit); all_crossings never stops. first_hit has its
-// own loop, trace_first_hits below, which interleaves rays and lowers its bound as hits are
-// found; both push and fetch alike.
+// The queries' loops, compiled for the baseline and (GCC on x86-64) for x86-64-v3: see
+// bvh_traversal.inc.
+namespace {
+namespace baseline {
+#define SNELL_BVH_AVX2 0
+#include "bvh_traversal.inc"
+#undef SNELL_BVH_AVX2
+}  // namespace baseline
+}  // namespace
+#if SNELL_BVH_HAS_V3
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v3")
+namespace {
+namespace v3 {
+#define SNELL_BVH_AVX2 1
+#include "bvh_traversal.inc"
+#undef SNELL_BVH_AVX2
+}  // namespace v3
+}  // namespace
+#pragma GCC pop_options
+#endif
+
+// The single-ray loop (bvh_traversal.inc's traverse), for this CPU.
 template <class Visit>
 void Bvh::traverse(const Ray& ray, Visit&& visit) const {
   if (nodes_.empty()) return;
-  const double t_bound = ray.t_max;
-  const SlabRay r = slab_ray(ray, anchor_);
-  std::array<Entry, kStackSize> stack;
-  std::size_t top = 0;
-  stack[top++] = {0, 0, ray.t_min};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    prefetch_top(stack.data(), top, nodes_.data(), leaf_faces_.data());
-    if (e.count > 0) {
-      prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
-      if (visit_leaf(ray, &leaf_faces_[e.first], e.count, mesh_.vertices.data(), visit)) return;
-      continue;
-    }
-    push_children(nodes_[e.first], r, t_bound, nodes_.data(), leaf_faces_.data(), stack.data(), top);
-  }
+#if SNELL_BVH_HAS_V3
+  if (use_avx2_) return v3::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, ray, visit);
+#endif
+  baseline::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, ray, visit);
 }
 
 std::optional<Hit> Bvh::first_hit(const Ray& ray) const {
@@ -801,93 +772,17 @@ void Bvh::first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hi
   trace_first_hits<8>(rays, hits);
 }
 
-// Up to kLanes rays are traversed together (first_hits: 8; first_hit: 1, so that one ray's call
-// does not reserve eight rays' stacks, ~38 KB), one step of each in turn: a step pops one node and
-// pushes its children (prefetching them), or reads one leaf's face copies and prefetches their
-// vertices, or tests those faces. Between a ray's prefetch and its use, the other rays' steps
-// run, so one ray's cache misses overlap the others' work instead of stalling the core. Each ray
-// keeps its own stack, bound and best hit; a finished ray's lane takes the next ray. The answers
-// are those of the plain loop: the pruning is the same and the nearest hit is decided exactly.
+// The loop of kLanes interleaved rays (bvh_traversal.inc's first_hits), for this CPU.
 template <std::size_t kLanes>
 void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
   if (nodes_.empty()) {
     std::fill(hits.begin(), hits.end(), std::nullopt);
     return;
   }
-  struct Lane {
-    const Ray* ray;
-    std::optional<Hit>* out;
-    SlabRay slabs;
-    double t_bound;
-    std::optional<Hit> best;
-    const LeafFace* best_face;    // its corners: the mesh's copy is not in cache
-    std::uint32_t leaf_first;     // a leaf whose vertices are being fetched,
-    std::uint32_t leaf_count;     // or 0: none
-    std::size_t top;
-    Entry stack[kStackSize];
-  };
-  const std::size_t n_lanes = std::min(kLanes, rays.size());
-  std::array<Lane, kLanes> lanes;
-  std::size_t next = 0;
-  const auto start = [&](Lane& l) {
-    const Ray& ray = rays[next];
-    l.ray = &ray, l.out = &hits[next];
-    ++next;
-    l.slabs = slab_ray(ray, anchor_);
-    l.t_bound = ray.t_max;
-    l.best.reset(), l.best_face = nullptr;
-    l.leaf_count = 0;
-    l.top = 0;
-    l.stack[l.top++] = {0, 0, ray.t_min};
-  };
-  for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
-  for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
-  std::size_t live = n_lanes;
-  while (live > 0) {
-    for (std::size_t i = 0; i < n_lanes; ++i) {
-      Lane& l = lanes[i];
-      if (!l.ray) continue;
-      if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
-        const Ray& ray = *l.ray;
-        visit_leaf(ray, &leaf_faces_[l.leaf_first], l.leaf_count, mesh_.vertices.data(),
-                   [&](const LeafFace& lf) {
-                     const std::optional<Hit> h = detail::intersect_without_point(ray, mesh_, lf.face, lf.v);
-                     if (h && (!l.best || nearer(ray, mesh_, *h, *l.best))) {
-                       l.best = h;
-                       l.best_face = &lf;
-                       l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
-                     }
-                     return false;
-                   });
-        l.leaf_count = 0;
-        continue;
-      }
-      bool stepped = false;
-      while (l.top > 0 && !stepped) {
-        const Entry e = l.stack[--l.top];
-        if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
-        prefetch_top(l.stack, l.top, nodes_.data(), leaf_faces_.data());
-        if (e.count > 0) {
-          prefetch_vertices(&leaf_faces_[e.first], e.count, mesh_.vertices.data());
-          l.leaf_first = e.first, l.leaf_count = e.count;
-        } else {
-          push_children(nodes_[e.first], l.slabs, l.t_bound, nodes_.data(), leaf_faces_.data(),
-                        l.stack, l.top);
-        }
-        stepped = true;
-      }
-      if (stepped) continue;
-      // The stack is empty: the ray is done.
-      if (l.best) detail::complete_point(*l.ray, mesh_, *l.best, l.best_face->v);
-      *l.out = l.best;
-      if (next < rays.size()) {
-        start(l);
-      } else {
-        l.ray = nullptr;
-        --live;
-      }
-    }
-  }
+#if SNELL_BVH_HAS_V3
+  if (use_avx2_) return v3::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, rays, hits);
+#endif
+  baseline::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, rays, hits);
 }
 
 bool Bvh::any_hit(const Ray& ray) const {

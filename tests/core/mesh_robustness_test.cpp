@@ -2,6 +2,7 @@
 //  - rays from inside points aimed exactly at every vertex and every edge midpoint, and rays
 //    from outside through the same points: 0 misses, 0 duplicate hits, crossing parity right;
 //  - secondary rays (reflected and refracted) spawned from hits: 0 hits on the face they leave;
+//  - the baseline and the x86-64-v3 (AVX2) traversals give the same answers, bit for bit;
 // at the origin, translated by (1e3, 1e3, 1e3) and (1e6, 1e6, 1e6), and scaled by 1e-3.
 //
 // Exact targets: after placement every vertex coordinate is rounded to 49 significant bits
@@ -19,9 +20,12 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
+#include <random>
 #include <set>
 #include <string>
 
@@ -179,6 +183,77 @@ TEST_P(MeshRobustness, ThinShellHitsComeInTheRightOrder) {
   std::printf("  thin shell 5 (gap 1e-6) %-10s %ld rays, %ld in the wrong order or count\n",
               p.name.c_str(), rays.load(), wrong.load());
   EXPECT_EQ(wrong, 0);
+}
+
+// Bit by bit: every field, doubles compared by their bits (a NaN equals itself, -0 differs from +0).
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_hit(const snell::Hit& a, const snell::Hit& b) {
+  return a.face == b.face && same_bits(a.t, b.t) && same_bits(a.t_error, b.t_error) &&
+         same_bits(a.point.x, b.point.x) && same_bits(a.point.y, b.point.y) && same_bits(a.point.z, b.point.z) &&
+         same_bits(a.point_error, b.point_error) && same_bits(a.plane_error, b.plane_error) &&
+         a.entering == b.entering;
+}
+bool same_hit(const std::optional<snell::Hit>& a, const std::optional<snell::Hit>& b) {
+  return a.has_value() == b.has_value() && (!a || same_hit(*a, *b));
+}
+
+TEST_P(MeshRobustness, BaselineAndAvx2TraversalsGiveTheSameAnswers) {
+  // The queries' loops are compiled for the baseline and for x86-64-v3 (AVX2 box tests), the
+  // latter used where the CPU has it; the robustness sweeps above run on that one. The two must
+  // give the same answers to the bit, for every query, on the sweeps' rays (through every vertex
+  // and edge midpoint, from inside and outside), random rays, rays along the axes (zero direction
+  // components: infinite and NaN slab distances) and rays with a bounded (t_min, t_max].
+  const Placement& p = kPlacements[GetParam()];
+  for (const auto& [name, unit] : {std::pair<std::string, TriangleMesh>{"icosphere 5", snell::icosphere(5)},
+                                   {"bumpy sphere 5", snell::bumpy_sphere(5, 1.0, 0.15, 7)}}) {
+    const TriangleMesh mesh = place(unit, p);
+    const Bvh avx2(mesh), baseline(mesh, {.allow_avx2 = false});
+    ASSERT_STREQ(baseline.traversal_isa(), "baseline");
+    if (std::string(avx2.traversal_isa()) == "baseline")
+      GTEST_SKIP() << "this CPU has no x86-64-v3: there is one traversal only";
+    std::vector<Ray> rays;
+    const Vec3d centre = p.offset;
+    for (const Vec3d& target : targets(mesh)) {
+      rays.push_back({centre, target - centre});
+      rays.push_back({target * 2.0 - centre, centre - target});
+    }
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3d from{uniform(rng), uniform(rng), uniform(rng)}, to{uniform(rng), uniform(rng), uniform(rng)};
+      rays.push_back({centre + from * (3 * p.scale), to * p.scale - from * (3 * p.scale)});
+    }
+    for (const Vec3d& d : {Vec3d{1, 0, 0}, Vec3d{0, -1, 0}, Vec3d{0, 0, 1}, Vec3d{1, 1, 0}, Vec3d{0, -1, 1}})
+      for (double x : {-0.5, 0.0, 0.25})
+        rays.push_back({centre + Vec3d{x, 0.5 * x, -x} * p.scale, d});
+    for (std::size_t i = 0; i < 2000; i += 3) {  // bounded intervals, some ending before the hit
+      Ray r = rays[rays.size() - 1 - i];
+      r.t_min = 0.2, r.t_max = 0.4 + 1e-4 * static_cast<double>(i);
+      rays.push_back(r);
+    }
+    std::vector<std::optional<snell::Hit>> batch_avx2(rays.size()), batch_baseline(rays.size());
+    avx2.first_hits(rays, batch_avx2);
+    baseline.first_hits(rays, batch_baseline);
+    std::atomic<long> hits{0};
+    std::vector<char> differs(rays.size(), 0);
+    tbb::parallel_for(std::size_t{0}, rays.size(), [&](std::size_t i) {
+      const auto one = baseline.first_hit(rays[i]);
+      hits += one.has_value();
+      const auto all_avx2 = avx2.all_crossings(rays[i]), all_baseline = baseline.all_crossings(rays[i]);
+      bool same = same_hit(avx2.first_hit(rays[i]), one) && same_hit(batch_avx2[i], one) &&
+                  same_hit(batch_baseline[i], one) && avx2.any_hit(rays[i]) == baseline.any_hit(rays[i]) &&
+                  all_avx2.size() == all_baseline.size();
+      for (std::size_t k = 0; same && k < all_avx2.size(); ++k) same = same_hit(all_avx2[k], all_baseline[k]);
+      differs[i] = !same;
+    });
+    long different = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      if (differs[i] && ++different <= 5) ADD_FAILURE() << name << " " << p.name << ": ray " << i << " " << rays[i] << " differs";
+    std::printf("  %-22s %-10s %zu rays, %ld hits: %ld answers differ between the traversals\n", name.c_str(),
+                p.name.c_str(), rays.size(), hits.load(), different);
+    EXPECT_EQ(different, 0);
+    EXPECT_GT(hits.load(), static_cast<long>(rays.size() / 2));  // the comparison is over hits, mostly
+  }
 }
 
 std::string placement_name(const ::testing::TestParamInfo<int>& info) {

@@ -10,7 +10,8 @@
 // subtrees built in parallel with TBB. Boxes are stored in float relative to an anchor (the
 // centre of the vertices' box), rounded outward, so they contain their faces exactly and stay
 // tight however far the mesh lies from the origin.
-// Traversal: SSE2 slab tests in double, four boxes per node, the ray's origin bracketed against
+// Traversal: slab tests in double, four boxes per node (SSE2; one AVX2 vector in the loop
+// compiled for x86-64-v3, chosen at run time where the CPU has it), the ray's origin bracketed against
 // the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
 // because of rounding: the tree only prunes, and every decision about a face — crossed or not,
 // which crossing is nearer — is the exact one of intersect.hpp. Children are visited near to
@@ -48,6 +49,9 @@ namespace snell {
 struct BvhOptions {
   int max_leaf_size = 6;          ///< faces per leaf at most (SAH may stop earlier)
   int parallel_threshold = 4096;  ///< subtrees with more faces than this are built in parallel
+  /// Where the CPU has AVX2 (x86-64-v3), traverse with the loop compiled for it; false: the
+  /// baseline x86-64 loop everywhere. Both give bit-identical answers (tests compare them).
+  bool allow_avx2 = true;
 };
 
 class Bvh {
@@ -68,6 +72,8 @@ class Bvh {
   std::vector<Hit> all_crossings(const Ray& ray) const;
 
   std::size_t node_count() const { return nodes_.size(); }
+  /// The instruction set the queries' traversal runs with: "x86-64-v3" or "baseline".
+  const char* traversal_isa() const { return use_avx2_ ? "x86-64-v3" : "baseline"; }
   /// Empty if every box contains its faces and children exactly; else what is wrong (tests).
   std::string check_bounds() const;
   /// Bytes held: nodes, face order, and the mesh's arrays.
@@ -102,6 +108,7 @@ class Bvh {
   Vec3d anchor_{0, 0, 0};  ///< the centre of the vertices' box, rounded: the origin of the node boxes
   std::vector<Node> nodes_;
   std::vector<LeafFace> leaf_faces_;
+  bool use_avx2_ = false;  ///< BvhOptions::allow_avx2 and the CPU has x86-64-v3
 };
 
 }  // namespace snell

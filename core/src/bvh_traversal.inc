@@ -1,0 +1,202 @@
+// core/src/bvh_traversal.inc — the loops of the Bvh's queries, included by bvh.cpp once per
+// instruction set it compiles them for (no include guard): in namespace baseline with
+// SNELL_BVH_AVX2 0, and, with GCC on x86-64, in namespace v3 with SNELL_BVH_AVX2 1 under
+// `#pragma GCC target("arch=x86-64-v3")`, which Bvh uses where the CPU has AVX2. Only what must
+// be compiled for the loop's instruction set is here: the loops, and the push with its box test,
+// which the v3 copy writes in AVX2 (a function for AVX2 cannot be inlined into one compiled
+// without it, and the preprocessor does not see the pragma's target in C++). The helpers they
+// inline (slab_ray, prefetch_top, visit_leaf, …) are in bvh.cpp, once. The two copies give the
+// same answers to the bit (mesh_robustness_test compares them).
+
+#if SNELL_BVH_AVX2
+// box_hits in one AVX2 vector of four doubles (x86-64-v3): the same operations, in the same
+// order, on each lane, so the same entry distances and mask to the bit (maxpd and minpd return
+// the second operand on a NaN at either width; _CMP_LE_OQ is cmplepd's predicate). A tenth of
+// first_hits' instructions on icosphere 5, against box_hits compiled for x86-64-v3 (cachegrind:
+// 3,731 against 4,110 a ray; the baseline loop 4,470).
+template <class NodeT>
+[[gnu::always_inline]] inline unsigned box_hits_avx2(const NodeT& n, const SlabRay& r, double t_bound,
+                                                     double (&t_enter)[4]) {
+  constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
+  __m256d t0 = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
+  __m256d t1 = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < 3; ++i) {
+    const __m256d on = _mm256_broadcast_sd(&r.o_near[i]), of = _mm256_broadcast_sd(&r.o_far[i]);
+    const __m256d inv = _mm256_broadcast_sd(&r.inv[i]);
+    const __m256d near = _mm256_cvtps_pd(_mm_load_ps(n.box[r.near[i]][i]));
+    const __m256d far = _mm256_cvtps_pd(_mm_load_ps(n.box[1 - r.near[i]][i]));
+    t0 = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(near, on), inv), t0);  // a NaN leaves t0
+    t1 = _mm256_min_pd(_mm256_mul_pd(_mm256_sub_pd(far, of), inv), t1);
+  }
+  const __m256d shrink = _mm256_set1_pd(kShrink), grow = _mm256_set1_pd(kGrow);
+  __m256d e = _mm256_min_pd(_mm256_mul_pd(t0, shrink), _mm256_mul_pd(t0, grow));
+  __m256d x = _mm256_max_pd(_mm256_mul_pd(t1, grow), _mm256_mul_pd(t1, shrink));
+  e = _mm256_max_pd(e, _mm256_broadcast_sd(&r.t_min));
+  x = _mm256_min_pd(x, _mm256_set1_pd(t_bound));
+  _mm256_store_pd(t_enter, e);
+  return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(e, x, _CMP_LE_OQ)));
+}
+#endif
+
+// Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
+// popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
+// and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
+// times a ray (cachegrind, icosphere 5). The order comes from kPushOrders (the distances
+// compared in float: rounding keeps their order or makes two equal), each child's place from
+// kPushPlaces; all four children are written, the unmet ones to a scratch place above the met,
+// and the stack top moves past the met ones only.
+template <class NodeT, class LeafFaceT>
+[[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
+                                                 const NodeT* nodes, const LeafFaceT* leaf_faces,
+                                                 Entry* stack, std::size_t& top) {
+  alignas(32) double t[4];
+#if SNELL_BVH_AVX2
+  unsigned mask = box_hits_avx2(n, r, t_bound, t);
+#else
+  unsigned mask = box_hits(n, r, t_bound, t);
+#endif
+  // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
+  // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
+  // The distances are compared in float, so that one SSE comparison makes four of the six.
+#if defined(__SSE2__)
+  const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
+  const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
+  mask &= ~static_cast<unsigned>(
+      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), _mm_setzero_si128()))));
+  const __m128d t01 = _mm_load_pd(&t[0]), t23 = _mm_load_pd(&t[2]);
+  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(t01), _mm_cvtpd_ps(t23));
+  const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
+  const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
+  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
+  // The four entries {first, count, t_enter} made in registers and each stored to its place.
+  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 4 && offsetof(Entry, t_enter) == 8);
+  const __m128i fc01 = _mm_unpacklo_epi32(first, count), fc23 = _mm_unpackhi_epi32(first, count);
+  const __m128i entry[4] = {_mm_unpacklo_epi64(fc01, _mm_castpd_si128(t01)), _mm_unpackhi_epi64(fc01, _mm_castpd_si128(t01)),
+                            _mm_unpacklo_epi64(fc23, _mm_castpd_si128(t23)), _mm_unpackhi_epi64(fc23, _mm_castpd_si128(t23))};
+  for (std::size_t s = 0; s < 4; ++s)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + ((places >> (3 * s)) & 7)]), entry[s]);
+#else
+  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
+  const float f[4] = {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]),
+                      static_cast<float>(t[3])};
+  const unsigned next = unsigned{f[0] > f[1]} | unsigned{f[1] > f[2]} << 1 | unsigned{f[2] > f[3]} << 2 |
+                        unsigned{f[3] > f[0]} << 3;
+  const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
+  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
+  for (std::size_t s = 0; s < 4; ++s) stack[top + ((places >> (3 * s)) & 7)] = Entry{n.first[s], n.count[s], t[s]};
+#endif
+  top += places >> 12;
+  // The nearest met child's lines are fetched now (if none was met, the entry below's again:
+  // harmless); the others' as the entry below each is popped.
+  prefetch_top(stack, top, nodes, leaf_faces);
+}
+
+// Visits the faces of every leaf whose box the ray may meet in (t_min, t_max], near to far;
+// visit(face) may return true to stop (any hit); all_crossings never stops. first_hit has its
+// own loop, first_hits below, which interleaves rays and lowers its bound as hits are found;
+// both push and fetch alike. The tree is not empty.
+template <class NodeT, class LeafFaceT, class Visit>
+void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vertices, const Vec3d& anchor,
+              const Ray& ray, Visit&& visit) {
+  const double t_bound = ray.t_max;
+  const SlabRay r = slab_ray(ray, anchor);
+  std::array<Entry, kStackSize> stack;
+  std::size_t top = 0;
+  stack[top++] = {0, 0, ray.t_min};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    prefetch_top(stack.data(), top, nodes, leaf_faces);
+    if (e.count > 0) {
+      prefetch_vertices(&leaf_faces[e.first], e.count, vertices);
+      if (visit_leaf(ray, &leaf_faces[e.first], e.count, vertices, visit)) return;
+      continue;
+    }
+    push_children(nodes[e.first], r, t_bound, nodes, leaf_faces, stack.data(), top);
+  }
+}
+
+// Up to kLanes rays are traversed together (Bvh::first_hits: 8; Bvh::first_hit: 1, so that one ray's call
+// does not reserve eight rays' stacks, ~38 KB), one step of each in turn: a step pops one node and
+// pushes its children (prefetching them), or reads one leaf's face copies and prefetches their
+// vertices, or tests those faces. Between a ray's prefetch and its use, the other rays' steps
+// run, so one ray's cache misses overlap the others' work instead of stalling the core. Each ray
+// keeps its own stack, bound and best hit; a finished ray's lane takes the next ray. The answers
+// are those of the plain loop: the pruning is the same and the nearest hit is decided exactly.
+// The tree is not empty.
+template <std::size_t kLanes, class NodeT, class LeafFaceT>
+void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleMesh& mesh, const Vec3d& anchor,
+                std::span<const Ray> rays, std::span<std::optional<Hit>> hits) {
+  struct Lane {
+    const Ray* ray;
+    std::optional<Hit>* out;
+    SlabRay slabs;
+    double t_bound;
+    std::optional<Hit> best;
+    const LeafFaceT* best_face;    // its corners: the mesh's copy is not in cache
+    std::uint32_t leaf_first;     // a leaf whose vertices are being fetched,
+    std::uint32_t leaf_count;     // or 0: none
+    std::size_t top;
+    Entry stack[kStackSize];
+  };
+  const std::size_t n_lanes = std::min(kLanes, rays.size());
+  std::array<Lane, kLanes> lanes;
+  std::size_t next = 0;
+  const auto start = [&](Lane& l) {
+    const Ray& ray = rays[next];
+    l.ray = &ray, l.out = &hits[next];
+    ++next;
+    l.slabs = slab_ray(ray, anchor);
+    l.t_bound = ray.t_max;
+    l.best.reset(), l.best_face = nullptr;
+    l.leaf_count = 0;
+    l.top = 0;
+    l.stack[l.top++] = {0, 0, ray.t_min};
+  };
+  for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
+  for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
+  std::size_t live = n_lanes;
+  while (live > 0) {
+    for (std::size_t i = 0; i < n_lanes; ++i) {
+      Lane& l = lanes[i];
+      if (!l.ray) continue;
+      if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
+        const Ray& ray = *l.ray;
+        visit_leaf(ray, &leaf_faces[l.leaf_first], l.leaf_count, mesh.vertices.data(),
+                   [&](const LeafFaceT& lf) {
+                     const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
+                     if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {
+                       l.best = h;
+                       l.best_face = &lf;
+                       l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
+                     }
+                     return false;
+                   });
+        l.leaf_count = 0;
+        continue;
+      }
+      bool stepped = false;
+      while (l.top > 0 && !stepped) {
+        const Entry e = l.stack[--l.top];
+        if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
+        prefetch_top(l.stack, l.top, nodes, leaf_faces);
+        if (e.count > 0) {
+          prefetch_vertices(&leaf_faces[e.first], e.count, mesh.vertices.data());
+          l.leaf_first = e.first, l.leaf_count = e.count;
+        } else {
+          push_children(nodes[e.first], l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
+        }
+        stepped = true;
+      }
+      if (stepped) continue;
+      // The stack is empty: the ray is done.
+      if (l.best) detail::complete_point(*l.ray, mesh, *l.best, l.best_face->v);
+      *l.out = l.best;
+      if (next < rays.size()) {
+        start(l);
+      } else {
+        l.ray = nullptr;
+        --live;
+      }
+    }
+  }
+}
