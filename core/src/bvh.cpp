@@ -587,30 +587,27 @@ template <class NodeT>
 
 namespace {
 
-// A traversal stack entry: a leaf's faces, or (count 0) a node, with the entry distance its box
-// test found, so that an entry popped after t_bound shrank is dropped without testing its box
-// again.
+// A traversal stack entry: where a node, or (count > 0) a leaf's first face copy, is, and the
+// entry distance its box test found, so that an entry popped after t_bound shrank is dropped
+// without testing its box again. The address rather than an index, so that fetching the next
+// entry's lines is two prefetches of it (selecting and scaling the index by kind took ~20
+// instructions a pop). The distance is rounded to float, to nearest, and compared with the
+// bound rounded the same way: the rounding is monotone, so an entry is dropped only when its
+// double distance exceeds the bound (never one that may hold a nearer hit).
 struct Entry {
-  std::uint32_t first, count;  // as in Node
-  double t_enter;
+  const void* at;  // a NodeT, or the first of count LeafFaceT
+  std::uint32_t count;
+  float t_enter;
 };
 constexpr std::size_t kStackSize = 3 * kMaxDepth + 8;
 
-// Fetches what popping the top entry of a stack of top entries will need: a leaf's copies of its
-// faces, or a node, two lines of each, the address selected without a branch (which mispredicted
-// twice a ray). In integers: of the two addresses, the one not taken may lie outside its array.
-// On an empty stack, stack[0] (always written: the root's entry, or one popped): a harmless
-// fetch, and again no branch.
-template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top, const NodeT* nodes,
-                                                const LeafFaceT* leaf_faces) {
-  const Entry& e = stack[top - (top > 0)];
-  const std::uintptr_t first = e.first, leaf = std::uintptr_t{0} - std::uintptr_t{e.count > 0};
-  const std::uintptr_t node = reinterpret_cast<std::uintptr_t>(nodes) + first * sizeof(NodeT);
-  const std::uintptr_t faces = reinterpret_cast<std::uintptr_t>(leaf_faces) + first * sizeof(LeafFaceT);
-  const std::uintptr_t line = (faces & leaf) | (node & ~leaf);
-  __builtin_prefetch(reinterpret_cast<const void*>(line));
-  __builtin_prefetch(reinterpret_cast<const void*>(line + 64));
+// Fetches what popping the top entry of a stack of top entries will need, two lines of it. On an
+// empty stack, stack[0] (always written: the root's entry, or one popped): a harmless fetch, and
+// no branch.
+[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top) {
+  const char* at = static_cast<const char*>(stack[top - (top > 0)].at);
+  __builtin_prefetch(at);
+  __builtin_prefetch(at + 64);
 }
 
 // The order to push a node's four children in, farthest entry first, from six comparisons of

@@ -58,21 +58,45 @@ template <class NodeT, class LeafFaceT>
   // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
   // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
   // The distances are compared in float, so that one SSE comparison makes four of the six.
-#if defined(__SSE2__)
+#if defined(__SSE2__) && UINTPTR_MAX == UINT64_MAX
   const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
   const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
-  mask &= ~static_cast<unsigned>(
-      _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), _mm_setzero_si128()))));
+  const __m128i zero = _mm_setzero_si128();
+  mask &= ~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), zero))));
   const __m128d t01 = _mm_load_pd(&t[0]), t23 = _mm_load_pd(&t[2]);
   const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(t01), _mm_cvtpd_ps(t23));
   const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
   const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
   const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
-  // The four entries {first, count, t_enter} made in registers and each stored to its place.
-  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 4 && offsetof(Entry, t_enter) == 8);
-  const __m128i fc01 = _mm_unpacklo_epi32(first, count), fc23 = _mm_unpackhi_epi32(first, count);
-  const __m128i entry[4] = {_mm_unpacklo_epi64(fc01, _mm_castpd_si128(t01)), _mm_unpackhi_epi64(fc01, _mm_castpd_si128(t01)),
-                            _mm_unpacklo_epi64(fc23, _mm_castpd_si128(t23)), _mm_unpackhi_epi64(fc23, _mm_castpd_si128(t23))};
+  // Each child's address, by masks: nodes + first, or (count > 0; counts are below 2^31) the
+  // leaf's faces, leaf_faces + first, in 64-bit lanes.
+  static_assert(sizeof(NodeT) == 128 && sizeof(LeafFaceT) == 16);
+  const __m128i leaf = _mm_cmpgt_epi32(count, zero);
+  const auto base = [](const void* p) { return static_cast<long long>(reinterpret_cast<std::uintptr_t>(p)); };
+#if SNELL_BVH_AVX2
+  // All four in one vector: the base chosen by the mask, the index scaled by a shift of 7 or 4
+  // (a third of the SSE2 selection's instructions).
+  const __m256i leaf4 = _mm256_cvtepi32_epi64(leaf);
+  const __m256i shift = _mm256_sub_epi64(_mm256_set1_epi64x(7), _mm256_and_si256(leaf4, _mm256_set1_epi64x(3)));
+  const __m256i at4 = _mm256_add_epi64(
+      _mm256_blendv_epi8(_mm256_set1_epi64x(base(nodes)), _mm256_set1_epi64x(base(leaf_faces)), leaf4),
+      _mm256_sllv_epi64(_mm256_cvtepu32_epi64(first), shift));
+  const __m128i at01 = _mm256_castsi256_si128(at4), at23 = _mm256_extracti128_si256(at4, 1);
+#else
+  const __m128i node_base = _mm_set1_epi64x(base(nodes)), leaf_base = _mm_set1_epi64x(base(leaf_faces));
+  const auto address = [&](__m128i first2, __m128i leaf2) {
+    const __m128i node_at = _mm_add_epi64(node_base, _mm_slli_epi64(first2, 7));
+    const __m128i leaf_at = _mm_add_epi64(leaf_base, _mm_slli_epi64(first2, 4));
+    return _mm_or_si128(_mm_and_si128(leaf2, leaf_at), _mm_andnot_si128(leaf2, node_at));
+  };
+  const __m128i at01 = address(_mm_unpacklo_epi32(first, zero), _mm_unpacklo_epi32(leaf, leaf));
+  const __m128i at23 = address(_mm_unpackhi_epi32(first, zero), _mm_unpackhi_epi32(leaf, leaf));
+#endif
+  // The four entries {at, count, t_enter} made in registers and each stored to its place.
+  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 8 && offsetof(Entry, t_enter) == 12);
+  const __m128i ct01 = _mm_unpacklo_epi32(count, _mm_castps_si128(tf)), ct23 = _mm_unpackhi_epi32(count, _mm_castps_si128(tf));
+  const __m128i entry[4] = {_mm_unpacklo_epi64(at01, ct01), _mm_unpackhi_epi64(at01, ct01),
+                            _mm_unpacklo_epi64(at23, ct23), _mm_unpackhi_epi64(at23, ct23)};
   for (std::size_t s = 0; s < 4; ++s)
     _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + ((places >> (3 * s)) & 7)]), entry[s]);
 #else
@@ -83,12 +107,16 @@ template <class NodeT, class LeafFaceT>
                         unsigned{f[3] > f[0]} << 3;
   const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
   const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
-  for (std::size_t s = 0; s < 4; ++s) stack[top + ((places >> (3 * s)) & 7)] = Entry{n.first[s], n.count[s], t[s]};
+  for (std::size_t s = 0; s < 4; ++s) {
+    const void* at = n.count[s] > 0 ? static_cast<const void*>(leaf_faces + n.first[s])
+                                    : static_cast<const void*>(nodes + n.first[s]);
+    stack[top + ((places >> (3 * s)) & 7)] = Entry{at, n.count[s], f[s]};
+  }
 #endif
   top += places >> 12;
   // The nearest met child's lines are fetched now (if none was met, the entry below's again:
   // harmless); the others' as the entry below each is popped.
-  prefetch_top(stack, top, nodes, leaf_faces);
+  prefetch_top(stack, top);
 }
 
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_max], near to far;
@@ -102,16 +130,17 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
   const SlabRay r = slab_ray(ray, anchor);
   std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
-  stack[top++] = {0, 0, ray.t_min};
+  stack[top++] = {nodes, 0, static_cast<float>(ray.t_min)};
   while (top > 0) {
     const Entry e = stack[--top];
-    prefetch_top(stack.data(), top, nodes, leaf_faces);
+    prefetch_top(stack.data(), top);
     if (e.count > 0) {
-      prefetch_vertices(&leaf_faces[e.first], e.count, vertices);
-      if (visit_leaf(ray, &leaf_faces[e.first], e.count, vertices, visit)) return;
+      const LeafFaceT* faces = static_cast<const LeafFaceT*>(e.at);
+      prefetch_vertices(faces, e.count, vertices);
+      if (visit_leaf(ray, faces, e.count, vertices, visit)) return;
       continue;
     }
-    push_children(nodes[e.first], r, t_bound, nodes, leaf_faces, stack.data(), top);
+    push_children(*static_cast<const NodeT*>(e.at), r, t_bound, nodes, leaf_faces, stack.data(), top);
   }
 }
 
@@ -131,9 +160,10 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     std::optional<Hit>* out;
     SlabRay slabs;
     double t_bound;
+    float t_bound_f;  // rounded to nearest, as the entries' distances (Entry)
     std::optional<Hit> best;
     const LeafFaceT* best_face;    // its corners: the mesh's copy is not in cache
-    std::uint32_t leaf_first;     // a leaf whose vertices are being fetched,
+    const LeafFaceT* leaf;        // a leaf whose vertices are being fetched,
     std::uint32_t leaf_count;     // or 0: none
     std::size_t top;
     Entry stack[kStackSize];
@@ -146,11 +176,11 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     l.ray = &ray, l.out = &hits[next];
     ++next;
     l.slabs = slab_ray(ray, anchor);
-    l.t_bound = ray.t_max;
+    l.t_bound = ray.t_max, l.t_bound_f = static_cast<float>(ray.t_max);
     l.best.reset(), l.best_face = nullptr;
     l.leaf_count = 0;
     l.top = 0;
-    l.stack[l.top++] = {0, 0, ray.t_min};
+    l.stack[l.top++] = {nodes, 0, static_cast<float>(ray.t_min)};
   };
   for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
@@ -161,13 +191,14 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
       if (!l.ray) continue;
       if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
         const Ray& ray = *l.ray;
-        visit_leaf(ray, &leaf_faces[l.leaf_first], l.leaf_count, mesh.vertices.data(),
+        visit_leaf(ray, l.leaf, l.leaf_count, mesh.vertices.data(),
                    [&](const LeafFaceT& lf) {
                      const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
                      if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {
                        l.best = h;
                        l.best_face = &lf;
                        l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
+                       l.t_bound_f = static_cast<float>(l.t_bound);
                      }
                      return false;
                    });
@@ -177,13 +208,13 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
       bool stepped = false;
       while (l.top > 0 && !stepped) {
         const Entry e = l.stack[--l.top];
-        if (e.t_enter > l.t_bound) continue;  // t_bound shrank since it was pushed
-        prefetch_top(l.stack, l.top, nodes, leaf_faces);
+        if (e.t_enter > l.t_bound_f) continue;  // t_bound shrank since it was pushed
+        prefetch_top(l.stack, l.top);
         if (e.count > 0) {
-          prefetch_vertices(&leaf_faces[e.first], e.count, mesh.vertices.data());
-          l.leaf_first = e.first, l.leaf_count = e.count;
+          l.leaf = static_cast<const LeafFaceT*>(e.at), l.leaf_count = e.count;
+          prefetch_vertices(l.leaf, l.leaf_count, mesh.vertices.data());
         } else {
-          push_children(nodes[e.first], l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
+          push_children(*static_cast<const NodeT*>(e.at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
         }
         stepped = true;
       }

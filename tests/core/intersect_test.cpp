@@ -241,14 +241,25 @@ TEST(Spawn, SecondaryRaysNeverHitTheFaceTheyLeave) {
   }
 }
 
-TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
+// The Bvh tests below run for each of the traversal's compiled copies (bvh_traversal.inc): the
+// x86-64-v3 one (where this CPU has it; else the baseline twice) and the baseline.
+class BvhTraversals : public ::testing::TestWithParam<bool> {
+ protected:
+  BvhOptions traversal() const {
+    BvhOptions options;
+    options.allow_avx2 = GetParam();
+    return options;
+  }
+};
+
+TEST_P(BvhTraversals, AgreesWithBruteForceOnRandomRays) {
   // Against a plain loop over every face with the same certified test: the BVH may only prune.
   const TriangleMesh m = octahedron(1, {0.1, 0.2, 0.3});
   TriangleMesh big;
   for (int k = 0; k < 40; ++k) {  // 40 disjoint octahedra in a row: 320 faces
     append(big, octahedron(0.4, {k * 1.0, 0, 0}));
   }
-  const Bvh bvh(big);
+  const Bvh bvh(big, traversal());
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> uni(-1, 1);
   for (int i = 0; i < 3000; ++i) {
@@ -266,7 +277,7 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
   EXPECT_EQ(bvh.check_bounds(), "");
 }
 
-TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
+TEST_P(BvhTraversals, EveryBuildShapeAgreesWithBruteForce) {
   // The build's paths: every subtree split in parallel (parallel_threshold 1), leaves of one face
   // and of up to 16, and ranges whose centroids all coincide (twelve copies of one triangle: no
   // extent to bin, so median splits down to leaves of one or two). Each tree must contain its
@@ -283,7 +294,8 @@ TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
   std::vector<Ray> rays;
   for (int i = 0; i < 1500; ++i)
     rays.push_back({{uni(rng) * 45, uni(rng) * 2, uni(rng) * 2}, {uni(rng), uni(rng) * 0.05, uni(rng) * 0.05}});
-  for (const BvhOptions options : {BvhOptions{1, 1}, BvhOptions{16, 1}, BvhOptions{6, 1}, BvhOptions{}}) {
+  for (BvhOptions options : {BvhOptions{1, 1}, BvhOptions{16, 1}, BvhOptions{6, 1}, BvhOptions{}}) {
+    options.allow_avx2 = traversal().allow_avx2;
     const Bvh bvh(mesh, options);
     ASSERT_EQ(bvh.check_bounds(), "") << options.max_leaf_size;
     std::vector<std::optional<Hit>> batch(rays.size());
@@ -300,7 +312,7 @@ TEST(Bvh, EveryBuildShapeAgreesWithBruteForce) {
   }
 }
 
-TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
+TEST_P(BvhTraversals, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
   // The box tests' hard cases: the boxes are floats relative to an anchor and the ray's origin is
   // bracketed against its rounding; a direction with zero components makes a slab all or nothing,
   // and an origin exactly on a box's plane (a vertex coordinate) gives ±inf or NaN there. At
@@ -310,7 +322,7 @@ TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
     for (int k = 0; k < 30; ++k) {  // 30 octahedra along a diagonal: 240 faces, many boxes
       append(big, octahedron(0.375, {offset + k * 0.5, offset + k * 0.25, offset - k * 0.125}));
     }
-    const Bvh bvh(big);
+    const Bvh bvh(big, traversal());
     ASSERT_EQ(bvh.check_bounds(), "") << offset;
     std::mt19937_64 rng(17);
     std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
@@ -339,7 +351,7 @@ TEST(Bvh, AxisAlignedRaysOnBoxPlanesFarFromTheOriginAgreeWithBruteForce) {
   }
 }
 
-TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce) {
+TEST_P(BvhTraversals, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce) {
   // The slab tests' range edges: directions scaled by 2^±100 and beyond, a direction component
   // 2^-63 or 2^-66 of the others (the ray nearly in a box's plane), origins 2^59 and 2^61 away,
   // and a mesh whose boxes reach 2^62. Rays aimed at vertices (on box planes) and edge
@@ -351,7 +363,7 @@ TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce)
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> uni(-1, 1);
   for (const TriangleMesh* mesh : {&big, &wide}) {
-    const Bvh bvh(*mesh);
+    const Bvh bvh(*mesh, traversal());
     ASSERT_EQ(bvh.check_bounds(), "");
     std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
     std::size_t crossings = 0;
@@ -396,7 +408,7 @@ TEST(Bvh, ExtremeDirectionScalesNearlyAxialRaysAndFarOriginsAgreeWithBruteForce)
   }
 }
 
-TEST(Bvh, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
+TEST_P(BvhTraversals, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
   // The float boxes' rounding at its range edge: vertices 10^300 from the anchor round to ±inf in
   // float, and the box's outward step must then end at ±FLT_MAX on the inner side and ±inf on the
   // outer (never a box that misses its face); vertices 10^-50 from the anchor round to ±0 in
@@ -408,7 +420,7 @@ TEST(Bvh, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
   append(mesh, octahedron(1e-50));                      // rounds to ±0 in float
   append(mesh, octahedron(1e299, {1e300, -1e300, 0}));  // beyond FLT_MAX on x and y
   append(mesh, octahedron(1e299, {-1e300, 1e300, 0}));
-  const Bvh bvh(mesh);
+  const Bvh bvh(mesh, traversal());
   ASSERT_EQ(bvh.check_bounds(), "");
   const std::array<Vec3d, 3> centres{{{0, 0, 0}, {1e300, -1e300, 0}, {-1e300, 1e300, 0}}};
   std::size_t crossings = 0;
@@ -430,13 +442,13 @@ TEST(Bvh, BoxesBeyondTheFloatRangeStillContainTheirFaces) {
   EXPECT_GT(crossings, 30u);  // the rays do meet the faces
 }
 
-TEST(Bvh, FirstHitsTracesABatchWithTheAnswersOfFirstHitRayByRay) {
+TEST_P(BvhTraversals, FirstHitsTracesABatchWithTheAnswersOfFirstHitRayByRay) {
   // first_hits interleaves up to eight rays' traversals; each answer must be first_hit's, whatever
   // the batch's size (a lane refilled many times, fewer rays than lanes, none) and order. Rays
   // aimed at vertices and edge midpoints (ties broken symbolically) and random ones, some missing.
   TriangleMesh big;
   for (int k = 0; k < 40; ++k) append(big, octahedron(0.4, {k * 1.0, 0, 0}));
-  const Bvh bvh(big);
+  const Bvh bvh(big, traversal());
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> uni(-1, 1);
   std::uniform_int_distribution<std::size_t> pick(0, big.vertices.size() - 1);
@@ -481,6 +493,9 @@ TEST(Bvh, FirstHitsTracesABatchWithTheAnswersOfFirstHitRayByRay) {
   std::vector<std::optional<Hit>> short_out(3);
   EXPECT_THROW(bvh.first_hits(bad, short_out), snell::InvalidInput);
 }
+
+INSTANTIATE_TEST_SUITE_P(Traversals, BvhTraversals, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& param_info) { return param_info.param ? "Avx2" : "Baseline"; });
 
 TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {
   auto message = [](auto&& f) -> std::string {
