@@ -7,13 +7,13 @@
 //
 //   --max-subdivision K   meshes icosphere(k) for k in {5, 7, 8} with k <= K (default 8)
 //   --rays N              size of the incoherent set (a) (default 10^6)
-//   --repeat R            timed passes over set (a) per engine and thread count; the best is kept,
-//                         the machine being shared (default 3)
+//   --repeat R            rounds of timed builds and passes over set (a), every engine in turn in
+//                         each round; the best is kept, the machine being shared (default 3)
 //   --quick               k = 5 only, 10^5 rays, for CI smoke runs (< 20 s)
 //
 // Engines (intersect_baselines.hpp): embree, embree-robust (Embree 3, float32), cgal (AABB_tree,
 // Epick). Per mesh it prints:
-//   1. build time (ms, wall clock, the best of --repeat builds after a first), bytes per triangle, Mrays/s of
+//   1. build time (ms, wall clock, the best of --repeat rounds after a first build), bytes per triangle, Mrays/s of
 //      first_hit on set (a) with 1 and 2 threads (TBB parallel_for over the rays, in a task_arena
 //      of that many threads), the cores the 2-thread pass really got (CPU time / wall time), the
 //      hits on (a), and the same Mrays/s through each engine's batch interface, 512 rays per
@@ -136,11 +136,11 @@ double cpu_seconds() {
 
 // batch: each TBB chunk of 512 rays goes to count_first_hits (the engine's batch interface);
 // else to first_hit, ray by ray.
-Throughput first_hit_throughput(const Engine& e, const std::vector<Ray>& rays, int threads,
-                                int repeat, bool batch) {
+// One timed pass; the caller keeps the best of its rounds (keep_best).
+Throughput first_hit_throughput(const Engine& e, const std::vector<Ray>& rays, int threads, bool batch) {
   tbb::task_arena arena(threads);
-  Throughput best;
-  for (int r = 0; r < repeat; ++r) {
+  Throughput pass;
+  {
     std::atomic<std::size_t> hits{0};
     const double cpu0 = cpu_seconds();
     const auto t0 = Clock::now();
@@ -157,10 +157,12 @@ Throughput first_hit_throughput(const Engine& e, const std::vector<Ray>& rays, i
       });
     });
     const double s = ms_since(t0) * 1e-3, cpu = cpu_seconds() - cpu0;
-    const double mrays = double(rays.size()) / s * 1e-6;
-    if (mrays > best.mrays_per_s) best = {mrays, cpu / s, hits};
+    pass = {double(rays.size()) / s * 1e-6, cpu / s, hits};
   }
-  return best;
+  return pass;
+}
+void keep_best(Throughput& best, const Throughput& pass) {
+  if (pass.mrays_per_s > best.mrays_per_s) best = pass;
 }
 
 // ---- sets (b)-(d): robustness --------------------------------------------------------------------
@@ -300,7 +302,7 @@ void print_mesh(int k, const snell::TriangleMesh& mesh, const snell::bench::Edge
     std::printf("%-14s %10.1f %7.1f %10.2f %10.2f %6.2f %10zu %10.2f %10.2f\n", r.name.c_str(),
                 r.build_ms, double(r.bytes) / double(mesh.faces.size()), r.t1.mrays_per_s,
                 r.t2.mrays_per_s, r.t2.cores, r.t1.hits, r.b1.mrays_per_s, r.b2.mrays_per_s);
-  std::printf("  (a) %zu incoherent rays, first hit, best of %d passes; cores = CPU time / wall time "
+  std::printf("  (a) %zu incoherent rays, first hit, best of %d rounds (every engine in turn); cores = CPU time / wall time "
               "of the best 2-thread pass (< 2: the shared machine's other core was busy); batch = 512 "
               "rays per call of the engine's batch interface (snell Bvh::first_hits, Embree "
               "rtcIntersect1M incoherent, CGAL none: ray by ray)\n",
@@ -411,31 +413,41 @@ int main(int argc, char** argv) {
     const auto factories = engine_factories();
     std::vector<std::unique_ptr<Engine>> engines;
     std::vector<EngineResult> results(factories.size());
+    // The builds and the passes are timed in rounds, every engine in turn in each round, and the
+    // best of the rounds kept: on this shared machine a busy spell then slows every engine's
+    // passes alike, rather than the ones that happened to run in it (the ratios, not the Mrays/s,
+    // are what the bench is for). The builds timed follow a first one, each on a fresh engine:
+    // the first in a process (or on a new Embree device) pays for starting TBB's workers and the
+    // allocator's first pages — 5x the build time at k = 5 — which is not what an application
+    // that builds many scenes sees. The last build of each engine is the one traced.
     for (std::size_t i = 0; i < factories.size(); ++i) {
-      // The builds timed follow a first one, each on a fresh engine: the first in a process (or
-      // on a new Embree device) pays for starting TBB's workers and the allocator's first pages
-      // — 5x the build time at k = 5 — which is not what an application that builds many scenes
-      // sees. The best of --repeat builds is kept, as for the passes: a single build on this
-      // shared machine was seen 40 % off its best.
       factories[i]()->build(mesh);
-      EngineResult& r = results[i];
-      r.build_ms = std::numeric_limits<double>::infinity();
-      const int builds = std::max(opt.repeat, 1);
-      for (int b = 0; b < builds; ++b) {
+      results[i].build_ms = std::numeric_limits<double>::infinity();
+      engines.push_back(nullptr);
+    }
+    const int rounds = std::max(opt.repeat, 1);
+    for (int round = 0; round < rounds; ++round)
+      for (std::size_t i = 0; i < factories.size(); ++i) {
         std::unique_ptr<Engine> fresh = factories[i]();
         const auto t0 = Clock::now();
         fresh->build(mesh);
-        r.build_ms = std::min(r.build_ms, ms_since(t0));
-        if (b + 1 == builds) engines.push_back(std::move(fresh));  // the last one is traced
+        results[i].build_ms = std::min(results[i].build_ms, ms_since(t0));
+        engines[i] = std::move(fresh);
       }
-      Engine& e = *engines[i];
-      r.name = e.name();
-      r.bytes = e.bytes();
-      r.bytes_note = e.bytes_note();
-      r.t1 = first_hit_throughput(e, incoherent, 1, opt.repeat, false);
-      r.t2 = first_hit_throughput(e, incoherent, 2, opt.repeat, false);
-      r.b1 = first_hit_throughput(e, incoherent, 1, opt.repeat, true);
-      r.b2 = first_hit_throughput(e, incoherent, 2, opt.repeat, true);
+    for (int round = 0; round < rounds; ++round)
+      for (std::size_t i = 0; i < factories.size(); ++i) {
+        const Engine& e = *engines[i];
+        EngineResult& r = results[i];
+        keep_best(r.t1, first_hit_throughput(e, incoherent, 1, false));
+        keep_best(r.t2, first_hit_throughput(e, incoherent, 2, false));
+        keep_best(r.b1, first_hit_throughput(e, incoherent, 1, true));
+        keep_best(r.b2, first_hit_throughput(e, incoherent, 2, true));
+      }
+    for (std::size_t i = 0; i < factories.size(); ++i) {
+      EngineResult& r = results[i];
+      r.name = engines[i]->name();
+      r.bytes = engines[i]->bytes();
+      r.bytes_note = engines[i]->bytes_note();
       std::fprintf(stderr, "[%s: build %.0f ms, (a) %.2f / %.2f Mrays/s, batch %.2f / %.2f]\n",
                    r.name.c_str(), r.build_ms, r.t1.mrays_per_s, r.t2.mrays_per_s, r.b1.mrays_per_s,
                    r.b2.mrays_per_s);
