@@ -2,11 +2,12 @@
 // instruction set it compiles them for (no include guard): in namespace baseline with
 // SNELL_BVH_AVX2 0, and, with GCC on x86-64, in namespace v3 with SNELL_BVH_AVX2 1 under
 // `#pragma GCC target("arch=x86-64-v3")`, which Bvh uses where the CPU has AVX2. Only what must
-// be compiled for the loop's instruction set is here: the loops, and the push with its box test,
-// which the v3 copy writes in AVX2 (a function for AVX2 cannot be inlined into one compiled
-// without it, and the preprocessor does not see the pragma's target in C++). The helpers they
-// inline (slab_ray, prefetch_top, visit_leaf, …) are in bvh.cpp, once. The two copies give the
-// same answers to the bit (mesh_robustness_test compares them).
+// be compiled for the loop's instruction set is here: the loops, and the push, whose box test
+// and child addresses the v3 copy writes in AVX2 (a function for AVX2 cannot be inlined into one
+// compiled without it, and the preprocessor does not see the pragma's target in C++). The
+// helpers they inline (slab_ray, prefetch_top, visit_leaf, …) are in bvh.cpp, once. The two
+// copies give the same answers to the bit (mesh_robustness_test compares them; intersect_test's
+// Bvh tests run on each).
 
 #if SNELL_BVH_AVX2
 // box_hits in one AVX2 vector of four doubles (x86-64-v3): the same operations, in the same
