@@ -226,8 +226,10 @@ TEST_P(MeshRobustness, BaselineAndAvx2TraversalsGiveTheSameAnswers) {
     for (const Vec3d& d : {Vec3d{1, 0, 0}, Vec3d{0, -1, 0}, Vec3d{0, 0, 1}, Vec3d{1, 1, 0}, Vec3d{0, -1, 1}})
       for (double x : {-0.5, 0.0, 0.25})
         rays.push_back({centre + Vec3d{x, 0.5 * x, -x} * p.scale, d});
-    for (std::size_t i = 0; i < 2000; i += 3) {  // bounded intervals, some ending before the hit
-      Ray r = rays[rays.size() - 1 - i];
+    // Bounded intervals, some ending before the hit: every third of the last 2,000 rays above.
+    const std::size_t unbounded = rays.size();
+    for (std::size_t i = 0; i < 2000; i += 3) {
+      Ray r = rays[unbounded - 1 - i];
       r.t_min = 0.2, r.t_max = 0.4 + 1e-4 * static_cast<double>(i);
       rays.push_back(r);
     }
