@@ -390,6 +390,10 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
         return a;
       });
   for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * vbox[k] - 0.5 * vbox[k + 3];
+  // How far the vertices lie from the anchor, in max norm, rounded up (the leaves' screening
+  // bound, detail::screening_bound): each difference is rounded by at most u of it.
+  for (std::size_t k = 0; k < 3; ++k)
+    vertex_radius_ = std::max({vertex_radius_, (-vbox[k + 3] - anchor_[k]) * (1 + 0x1p-50), (anchor_[k] - vbox[k]) * (1 + 0x1p-50)});
   // Allocated uninitialised and each face's entry constructed by the parallel loop that fills it:
   // a vector would construct them all first, on one thread, touching every page serially.
   struct Release {
@@ -491,13 +495,16 @@ namespace {
 // exact o - anchor (its rounding is at most u of it; the move, itself rounded, at least 2u − u²).
 // The entry distance of a slab is (near end − x) / d for x in that bracket, smallest at
 // x = o_near (the upper bound for d > 0, the lower for d < 0); the exit, largest at x = o_far.
+// And, for the leaves, the bound their screening certifies edge signs against
+// (detail::screening_bound).
 struct SlabRay {
   double o_near[3], o_far[3], inv[3];
   int near[3];
   double t_min;
+  double screening_bound;
 };
 
-SlabRay slab_ray(const Ray& ray, const Vec3d& anchor) {
+SlabRay slab_ray(const Ray& ray, const Vec3d& anchor, double vertex_radius) {
   SlabRay r;
   for (std::size_t i = 0; i < 3; ++i) {
     r.inv[i] = 1 / ray.direction[i];  // ±inf for a zero component, never ±0 or NaN
@@ -512,6 +519,7 @@ SlabRay slab_ray(const Ray& ray, const Vec3d& anchor) {
     r.o_far[i] = oc - slack;
   }
   r.t_min = ray.t_min;
+  r.screening_bound = detail::screening_bound(ray, anchor, vertex_radius);
   return r;
 }
 
@@ -704,15 +712,15 @@ template <class LeafFaceT>
 }
 
 // Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, 32 at
-// a time, by the certified test's own edge filter: detail::faces_maybe_crossed) until visit
-// returns true; returns whether it did.
+// a time, by the certified test's edge filter with the ray's screening bound:
+// detail::faces_maybe_crossed) until visit returns true; returns whether it did.
 template <class LeafFaceT, class Visit>
-[[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, const LeafFaceT* faces, std::uint32_t count,
-                                              const Vec3d* vertices, Visit&& visit) {
+[[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, double screening_bound, const LeafFaceT* faces,
+                                              std::uint32_t count, const Vec3d* vertices, Visit&& visit) {
   // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
   // faces and a test of each one's bit mispredicted three times a ray.
   for (std::uint32_t base = 0; base < count; base += 32) {
-    std::uint32_t maybe = detail::faces_maybe_crossed(ray, vertices, faces + base, std::min<std::uint32_t>(32, count - base));
+    std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces + base, std::min<std::uint32_t>(32, count - base));
     for (; maybe != 0; maybe &= maybe - 1)
       if (visit(faces[base + static_cast<std::uint32_t>(std::countr_zero(maybe))])) return true;
   }
@@ -748,9 +756,9 @@ template <class Visit>
 void Bvh::traverse(const Ray& ray, Visit&& visit) const {
   if (nodes_.empty()) return;
 #if SNELL_BVH_HAS_V3
-  if (use_avx2_) return v3::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, ray, visit);
+  if (use_avx2_) return v3::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
 #endif
-  baseline::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, ray, visit);
+  baseline::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
 }
 
 std::optional<Hit> Bvh::first_hit(const Ray& ray) const {
@@ -777,9 +785,9 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
     return;
   }
 #if SNELL_BVH_HAS_V3
-  if (use_avx2_) return v3::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, rays, hits);
+  if (use_avx2_) return v3::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
 #endif
-  baseline::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, rays, hits);
+  baseline::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
 }
 
 bool Bvh::any_hit(const Ray& ray) const {

@@ -126,9 +126,10 @@ template <class NodeT, class LeafFaceT>
 // both push and fetch alike. The tree is not empty.
 template <class NodeT, class LeafFaceT, class Visit>
 void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vertices, const Vec3d& anchor,
+              double vertex_radius,
               const Ray& ray, Visit&& visit) {
   const double t_bound = ray.t_max;
-  const SlabRay r = slab_ray(ray, anchor);
+  const SlabRay r = slab_ray(ray, anchor, vertex_radius);
   std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
   stack[top++] = {nodes, 0, static_cast<float>(ray.t_min)};
@@ -138,7 +139,7 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
     if (e.count > 0) {
       const LeafFaceT* faces = static_cast<const LeafFaceT*>(e.at);
       prefetch_vertices(faces, e.count, vertices);
-      if (visit_leaf(ray, faces, e.count, vertices, visit)) return;
+      if (visit_leaf(ray, r.screening_bound, faces, e.count, vertices, visit)) return;
       continue;
     }
     push_children(*static_cast<const NodeT*>(e.at), r, t_bound, nodes, leaf_faces, stack.data(), top);
@@ -155,6 +156,7 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
 // The tree is not empty.
 template <std::size_t kLanes, class NodeT, class LeafFaceT>
 void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleMesh& mesh, const Vec3d& anchor,
+                double vertex_radius,
                 std::span<const Ray> rays, std::span<std::optional<Hit>> hits) {
   struct Lane {
     const Ray* ray;
@@ -176,7 +178,7 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     const Ray& ray = rays[next];
     l.ray = &ray, l.out = &hits[next];
     ++next;
-    l.slabs = slab_ray(ray, anchor);
+    l.slabs = slab_ray(ray, anchor, vertex_radius);
     l.t_bound = ray.t_max, l.t_bound_f = static_cast<float>(ray.t_max);
     l.best.reset(), l.best_face = nullptr;
     l.leaf_count = 0;
@@ -192,7 +194,7 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
       if (!l.ray) continue;
       if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
         const Ray& ray = *l.ray;
-        visit_leaf(ray, l.leaf, l.leaf_count, mesh.vertices.data(),
+        visit_leaf(ray, l.slabs.screening_bound, l.leaf, l.leaf_count, mesh.vertices.data(),
                    [&](const LeafFaceT& lf) {
                      const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
                      if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {

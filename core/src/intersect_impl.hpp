@@ -31,36 +31,43 @@ namespace snell::detail {
 /// Two doubles, one face per lane (GCC vector extensions: an SSE2 register on baseline x86-64).
 using Double2 = double __attribute__((vector_size(16)));
 using Mask2 = std::int64_t __attribute__((vector_size(16)));
-/// max_norm, edge_value and edge_bound for two faces at once: each lane computes exactly the
-/// scalar functions' operations in their order, so that the filter's bound holds lane by lane.
-[[gnu::always_inline]] inline Double2 max_norm(const Double2 (&v)[3]) {
-  constexpr Mask2 kAbs = {0x7fffffffffffffff, 0x7fffffffffffffff};
-  const Double2 x = Double2(Mask2(v[0]) & kAbs), y = Double2(Mask2(v[1]) & kAbs), z = Double2(Mask2(v[2]) & kAbs);
-  const Double2 xy = y > x ? y : x;  // std::max(x, y): the first of equals (no NaNs here)
-  return z > xy ? z : xy;
-}
+/// edge_value for two faces at once: each lane computes exactly the scalar function's operations
+/// in their order, so that the filter's bound holds lane by lane.
 [[gnu::always_inline]] inline Double2 edge_value(const Vec3d& d, const Double2 (&A)[3], const Double2 (&B)[3]) {
   return d.x * (A[1] * B[2] - A[2] * B[1]) + d.y * (A[2] * B[0] - A[0] * B[2]) +
          d.z * (A[0] * B[1] - A[1] * B[0]);
 }
-[[gnu::always_inline]] inline Double2 edge_bound(Double2 A_max, Double2 B_max, double d1) {
-  return 16 * 0x1p-53 * A_max * B_max * d1 + 0x1p-1000;
+
+/// An upper bound on edge_bound(A_max, B_max, d1) for every edge of a mesh whose vertices lie
+/// within vertex_radius (in max norm) of centre, for this ray: edge_bound(R, R, d1) with
+/// R >= max_norm(fl(v − o)) for every vertex v (edge_bound's rounding is monotone in its
+/// arguments). |fl(v − o)| <= (|v − centre| + |o − centre|)(1 + u) coordinate by coordinate, and
+/// |o − centre| <= |fl(o − centre)| (1 + 2u); the factor 1 + 2^-50 covers these and R's own two
+/// roundings. A bound for the whole mesh rather than one per edge: as tight where the faces are
+/// small beside their distance from o (A_max and B_max then both about R), and where they are
+/// not (a face next to a spawned ray's origin) the test below certifies fewer misses, never a
+/// wrong one. Infinite when R² overflows: then nothing is ruled out.
+[[gnu::always_inline]] inline double screening_bound(const Ray& ray, const Vec3d& centre, double vertex_radius) {
+  const Vec3d& o = ray.origin;
+  const double o_max = std::max({std::fabs(o.x - centre.x), std::fabs(o.y - centre.y), std::fabs(o.z - centre.z)});
+  const double R = (vertex_radius + o_max) * (1 + 0x1p-50);
+  return edge_bound(R, R, std::fabs(ray.direction.x) + std::fabs(ray.direction.y) + std::fabs(ray.direction.z));
 }
 
 /// Bit i is set unless the ray certainly crosses no point of face i (faces[i].v: its corners'
-/// indices; count <= 32): cleared when the filters of two of its edge functions certify opposite
-/// signs, where intersect_without_point finds no crossing either. Branch-free, so that a leaf's
+/// indices; count <= 32): cleared when two of its edge functions' values certify opposite signs
+/// against bound (screening_bound: at least every edge's own filter bound), where
+/// intersect_without_point finds no crossing either. Branch-free, so that a leaf's
 /// faces are ruled out without the mispredicted branches of one test after another, and two
 /// faces at a time: 8 % fewer instructions in first_hits than one at a time (cachegrind,
 /// icosphere 5), half the time in a loop over cached faces (11 against 22 ns a face). Four at a
 /// time (256-bit vectors) was slower: on SSE2, where GCC splits them badly, and in an AVX2 build
 /// too (76 against 60 ns for six faces: the corners' loads, not the arithmetic, bound it).
 template <class FaceRef>
-[[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed(const Ray& ray, const Vec3d* vertices,
-                                                                const FaceRef* faces,
-                                                                std::uint32_t count) {
+[[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed(const Ray& ray, double bound, const Vec3d* vertices,
+                                                                const FaceRef* faces, std::uint32_t count) {
   const Vec3d &o = ray.origin, &d = ray.direction;
-  const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+  const Double2 e = {bound, bound};
   std::uint32_t mask = 0;
   for (std::uint32_t i = 0; i < count; i += 2) {
     // Lanes past the end repeat the last face; their bits are cleared below.
@@ -70,12 +77,9 @@ template <class FaceRef>
     for (std::size_t c = 0; c < 3; ++c)
       for (std::size_t k = 0; k < 3; ++k)
         X[c][k] = Double2{vertices[F0[c]][k], vertices[F1[c]][k]} - o[k];
-    const Double2 A_max = max_norm(X[0]), B_max = max_norm(X[1]), C_max = max_norm(X[2]);
-    const Double2 p_ab = edge_value(d, X[0], X[1]), e_ab = edge_bound(A_max, B_max, d1);
-    const Double2 p_bc = edge_value(d, X[1], X[2]), e_bc = edge_bound(B_max, C_max, d1);
-    const Double2 p_ca = edge_value(d, X[2], X[0]), e_ca = edge_bound(C_max, A_max, d1);
-    const Mask2 positive = (p_ab > e_ab) | (p_bc > e_bc) | (p_ca > e_ca);
-    const Mask2 negative = (p_ab < -e_ab) | (p_bc < -e_bc) | (p_ca < -e_ca);
+    const Double2 p_ab = edge_value(d, X[0], X[1]), p_bc = edge_value(d, X[1], X[2]), p_ca = edge_value(d, X[2], X[0]);
+    const Mask2 positive = (p_ab > e) | (p_bc > e) | (p_ca > e);
+    const Mask2 negative = (p_ab < -e) | (p_bc < -e) | (p_ca < -e);
     const Mask2 maybe = ~(positive & negative);  // -1 where the face may be crossed
     mask |= static_cast<std::uint32_t>((maybe[0] & 1) | (maybe[1] & 2)) << i;
   }

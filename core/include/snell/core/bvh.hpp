@@ -20,8 +20,8 @@
 // faces are copied in leaf order (corner indices and face index, 16 bytes), so that a leaf loads
 // its vertices directly rather than through a face order and the mesh's face array, and it
 // issues all its vertex loads before its first test; its faces are then screened in one
-// branch-free pass by the certified test's own edge filter (a face two of whose edge signs it
-// certifies opposite is skipped). The traversal is bound by memory latency
+// branch-free pass by the certified test's own edge filter, against one bound for the ray and
+// the whole mesh (a face two of whose edge signs it certifies opposite is skipped). The traversal is bound by memory latency
 // on large meshes, so first_hits interleaves up to eight rays (a traversal step of each in turn,
 // each step prefetching what its ray needs next), and first_hit is that loop for one ray; the
 // nodes and leaf copies are in memory advised for 2 MB pages (fewer TLB misses on large meshes).
@@ -106,6 +106,7 @@ class Bvh {
 
   TriangleMesh mesh_;
   Vec3d anchor_{0, 0, 0};  ///< the centre of the vertices' box, rounded: the origin of the node boxes
+  double vertex_radius_ = 0;  ///< >= every vertex's distance from anchor_ in max norm
   std::vector<Node> nodes_;
   std::vector<LeafFace> leaf_faces_;
   bool use_avx2_ = false;  ///< BvhOptions::allow_avx2 and the CPU has x86-64-v3
