@@ -711,22 +711,6 @@ template <class LeafFaceT>
     }
 }
 
-// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, 32 at
-// a time, by the certified test's edge filter with the ray's screening bound:
-// detail::faces_maybe_crossed) until visit returns true; returns whether it did.
-template <class LeafFaceT, class Visit>
-[[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, double screening_bound, const LeafFaceT* faces,
-                                              std::uint32_t count, const Vec3d* vertices, Visit&& visit) {
-  // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
-  // faces and a test of each one's bit mispredicted three times a ray.
-  for (std::uint32_t base = 0; base < count; base += 32) {
-    std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces + base, std::min<std::uint32_t>(32, count - base));
-    for (; maybe != 0; maybe &= maybe - 1)
-      if (visit(faces[base + static_cast<std::uint32_t>(std::countr_zero(maybe))])) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 // The queries' loops, compiled for the baseline and (GCC on x86-64) for x86-64-v3: see

@@ -2,10 +2,11 @@
 // instruction set it compiles them for (no include guard): in namespace baseline with
 // SNELL_BVH_AVX2 0, and, with GCC on x86-64, in namespace v3 with SNELL_BVH_AVX2 1 under
 // `#pragma GCC target("arch=x86-64-v3")`, which Bvh uses where the CPU has AVX2. Only what must
-// be compiled for the loop's instruction set is here: the loops, and the push, whose box test
-// and child addresses the v3 copy writes in AVX2 (a function for AVX2 cannot be inlined into one
-// compiled without it, and the preprocessor does not see the pragma's target in C++). The
-// helpers they inline (slab_ray, prefetch_top, visit_leaf, …) are in bvh.cpp, once. The two
+// be compiled for the loop's instruction set is here: the loops, the push, whose box test and
+// child addresses the v3 copy writes in AVX2, and a leaf's visit, whose screening it writes in
+// AVX2 too (a function for AVX2 cannot be inlined into one compiled without it, and the
+// preprocessor does not see the pragma's target in C++). The helpers they inline (slab_ray,
+// prefetch_top, detail::faces_maybe_crossed, …) are in bvh.cpp, once. The two
 // copies give the same answers to the bit (mesh_robustness_test compares them; intersect_test's
 // Bvh tests run on each).
 
@@ -118,6 +119,81 @@ template <class NodeT, class LeafFaceT>
   // The nearest met child's lines are fetched now (if none was met, the entry below's again:
   // harmless); the others' as the entry below each is popped.
   prefetch_top(stack, top);
+}
+
+#if SNELL_BVH_AVX2
+static_assert(sizeof(Vec3d) == 3 * sizeof(double));
+// detail::faces_maybe_crossed four faces at a time, in AVX2 vectors of four doubles: four
+// faces' corners made into x, y and z vectors by 16-byte loads within each vertex and three
+// unpacks (a masked 32-byte load of each vertex was 25 % slower, and an unmasked one would read
+// past the last vertex); then each lane computes the scalar edge_value's operations in their
+// order, so the same bits as the two-lane copy's.
+template <class LeafFaceT>
+[[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed_avx2(const Ray& ray, double bound, const Vec3d* vertices,
+                                                                     const LeafFaceT* faces, std::uint32_t count) {
+  const Vec3d &o = ray.origin, &d = ray.direction;
+  const __m256d o_[3] = {_mm256_set1_pd(o.x), _mm256_set1_pd(o.y), _mm256_set1_pd(o.z)};
+  const __m256d dx = _mm256_set1_pd(d.x), dy = _mm256_set1_pd(d.y), dz = _mm256_set1_pd(d.z);
+  const __m256d e = _mm256_set1_pd(bound), minus_e = _mm256_set1_pd(-bound);
+  std::uint32_t mask = 0;
+  for (std::uint32_t i = 0; i < count; i += 4) {
+    // Lanes past the end repeat the last face; their bits are cleared below.
+    const auto& F0 = faces[i].v;
+    const auto& F1 = faces[std::min(i + 1, count - 1)].v;
+    const auto& F2 = faces[std::min(i + 2, count - 1)].v;
+    const auto& F3 = faces[std::min(i + 3, count - 1)].v;
+    __m256d X[3][3];  // [corner][axis]: corner − o, a face per lane
+    for (std::size_t c = 0; c < 3; ++c) {
+      // Two 16-byte loads a corner, (x, y) and (y, z), faces 0 and 2 in one vector's halves and
+      // 1 and 3 in another's; within each half an unpack then pairs the faces' x, y or z.
+      const auto pair = [&](const double* lo, const double* hi) {
+        return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(lo)), _mm_loadu_pd(hi), 1);
+      };
+      const Vec3d &a0 = vertices[F0[c]], &a1 = vertices[F1[c]], &a2 = vertices[F2[c]], &a3 = vertices[F3[c]];
+      const __m256d xy02 = pair(&a0.x, &a2.x), xy13 = pair(&a1.x, &a3.x);
+      const __m256d yz02 = pair(&a0.y, &a2.y), yz13 = pair(&a1.y, &a3.y);
+      X[c][0] = _mm256_sub_pd(_mm256_unpacklo_pd(xy02, xy13), o_[0]);  // [x0 x1 | x2 x3]
+      X[c][1] = _mm256_sub_pd(_mm256_unpackhi_pd(xy02, xy13), o_[1]);
+      X[c][2] = _mm256_sub_pd(_mm256_unpackhi_pd(yz02, yz13), o_[2]);
+    }
+    const auto edge_value = [&](const __m256d (&A)[3], const __m256d (&B)[3]) {
+      const __m256d cx = _mm256_sub_pd(_mm256_mul_pd(A[1], B[2]), _mm256_mul_pd(A[2], B[1]));
+      const __m256d cy = _mm256_sub_pd(_mm256_mul_pd(A[2], B[0]), _mm256_mul_pd(A[0], B[2]));
+      const __m256d cz = _mm256_sub_pd(_mm256_mul_pd(A[0], B[1]), _mm256_mul_pd(A[1], B[0]));
+      return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, cx), _mm256_mul_pd(dy, cy)), _mm256_mul_pd(dz, cz));
+    };
+    const __m256d p_ab = edge_value(X[0], X[1]), p_bc = edge_value(X[1], X[2]), p_ca = edge_value(X[2], X[0]);
+    const __m256d positive = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(p_ab, e, _CMP_GT_OQ), _mm256_cmp_pd(p_bc, e, _CMP_GT_OQ)),
+                                          _mm256_cmp_pd(p_ca, e, _CMP_GT_OQ));
+    const __m256d negative = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(p_ab, minus_e, _CMP_LT_OQ), _mm256_cmp_pd(p_bc, minus_e, _CMP_LT_OQ)),
+                                          _mm256_cmp_pd(p_ca, minus_e, _CMP_LT_OQ));
+    // A lane's bit is set unless both signs are certified: the face may be crossed.
+    mask |= (~static_cast<std::uint32_t>(_mm256_movemask_pd(_mm256_and_pd(positive, negative))) & 15u) << i;
+  }
+  return count >= 32 ? mask : mask & ((1u << count) - 1);
+}
+#endif
+
+// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, 32 at
+// a time, by the certified test's edge filter with the ray's screening bound:
+// detail::faces_maybe_crossed, or its AVX2 copy above) until visit returns true; returns whether
+// it did.
+template <class LeafFaceT, class Visit>
+[[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, double screening_bound, const LeafFaceT* faces,
+                                              std::uint32_t count, const Vec3d* vertices, Visit&& visit) {
+  // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
+  // faces and a test of each one's bit mispredicted three times a ray.
+  for (std::uint32_t base = 0; base < count; base += 32) {
+    const std::uint32_t n = std::min<std::uint32_t>(32, count - base);
+#if SNELL_BVH_AVX2
+    std::uint32_t maybe = faces_maybe_crossed_avx2(ray, screening_bound, vertices, faces + base, n);
+#else
+    std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces + base, n);
+#endif
+    for (; maybe != 0; maybe &= maybe - 1)
+      if (visit(faces[base + static_cast<std::uint32_t>(std::countr_zero(maybe))])) return true;
+  }
+  return false;
 }
 
 // Visits the faces of every leaf whose box the ray may meet in (t_min, t_max], near to far;

@@ -61,8 +61,10 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));
 /// faces are ruled out without the mispredicted branches of one test after another, and two
 /// faces at a time: 8 % fewer instructions in first_hits than one at a time (cachegrind,
 /// icosphere 5), half the time in a loop over cached faces (11 against 22 ns a face). Four at a
-/// time (256-bit vectors) was slower: on SSE2, where GCC splits them badly, and in an AVX2 build
-/// too (76 against 60 ns for six faces: the corners' loads, not the arithmetic, bound it).
+/// time is the Bvh's x86-64-v3 copy (faces_maybe_crossed_avx2 in bvh_traversal.inc, with the
+/// corners loaded 16 bytes at a time); as 256-bit vector extensions here it was slower, on SSE2,
+/// where GCC splits them badly, and in an AVX2 build too (76 against 60 ns for six faces: the
+/// corners' element-by-element loads, not the arithmetic, bound it).
 template <class FaceRef>
 [[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed(const Ray& ray, double bound, const Vec3d* vertices,
                                                                 const FaceRef* faces, std::uint32_t count) {
