@@ -497,18 +497,30 @@ namespace {
 // x = o_near (the upper bound for d > 0, the lower for d < 0); the exit, largest at x = o_far.
 // And, for the leaves, the bound their screening certifies edge signs against
 // (detail::screening_bound).
+// near_row and far_row say where in a node's box[2][3][4] the rows of the ends it enters and
+// leaves by are (as float offsets from box[0][0][0]: one addition a load, instead of selecting
+// the end and scaling the index at each of the six loads a node).
 struct SlabRay {
   double o_near[3], o_far[3], inv[3];
-  int near[3];
+  std::uint32_t near_row[3], far_row[3];
   double t_min;
   double screening_bound;
 };
+
+// The four children's coordinates at a row of node n's boxes (SlabRay::near_row, far_row).
+template <class NodeT>
+[[gnu::always_inline]] inline const float* box_row(const NodeT& n, std::uint32_t row) {
+  static_assert(sizeof(n.box) == 2 * 3 * 4 * sizeof(float));
+  return &n.box[0][0][0] + row;
+}
 
 SlabRay slab_ray(const Ray& ray, const Vec3d& anchor, double vertex_radius) {
   SlabRay r;
   for (std::size_t i = 0; i < 3; ++i) {
     r.inv[i] = 1 / ray.direction[i];  // ±inf for a zero component, never ±0 or NaN
-    r.near[i] = std::signbit(r.inv[i]) ? 1 : 0;
+    const std::uint32_t near = std::signbit(r.inv[i]) ? 1 : 0;  // enters by lo (0) or hi (1)
+    r.near_row[i] = static_cast<std::uint32_t>(4 * (3 * near + i));
+    r.far_row[i] = static_cast<std::uint32_t>(4 * (3 * (1 - near) + i));
     const double oc = ray.origin[i] - anchor[i];
     // The bracket's end on the near side: oc + 2u|oc| (up) entering by lo, oc - 2u|oc| (down)
     // by hi. By the sign, not a branch: the direction's signs are random, and a branch here
@@ -547,7 +559,7 @@ template <class NodeT>
   for (std::size_t i = 0; i < 3; ++i) {
     const __m128d on = _mm_set1_pd(r.o_near[i]), of = _mm_set1_pd(r.o_far[i]);
     const __m128d inv = _mm_set1_pd(r.inv[i]);
-    const __m128 near = _mm_load_ps(n.box[r.near[i]][i]), far = _mm_load_ps(n.box[1 - r.near[i]][i]);
+    const __m128 near = _mm_load_ps(box_row(n, r.near_row[i])), far = _mm_load_ps(box_row(n, r.far_row[i]));
     const __m128d a[2] = {_mm_cvtps_pd(near), _mm_cvtps_pd(_mm_movehl_ps(near, near))};
     const __m128d b[2] = {_mm_cvtps_pd(far), _mm_cvtps_pd(_mm_movehl_ps(far, far))};
     for (std::size_t h = 0; h < 2; ++h) {
@@ -575,8 +587,8 @@ template <class NodeT>
   for (std::size_t s = 0; s < 4; ++s) {
     double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < 3; ++i) {
-      const double a = (static_cast<double>(n.box[r.near[i]][i][s]) - r.o_near[i]) * r.inv[i];
-      const double b = (static_cast<double>(n.box[1 - r.near[i]][i][s]) - r.o_far[i]) * r.inv[i];
+      const double a = (static_cast<double>(box_row(n, r.near_row[i])[s]) - r.o_near[i]) * r.inv[i];
+      const double b = (static_cast<double>(box_row(n, r.far_row[i])[s]) - r.o_far[i]) * r.inv[i];
       t0 = a > t0 ? a : t0;
       t1 = b < t1 ? b : t1;
     }

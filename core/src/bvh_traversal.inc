@@ -25,8 +25,8 @@ template <class NodeT>
   for (std::size_t i = 0; i < 3; ++i) {
     const __m256d on = _mm256_broadcast_sd(&r.o_near[i]), of = _mm256_broadcast_sd(&r.o_far[i]);
     const __m256d inv = _mm256_broadcast_sd(&r.inv[i]);
-    const __m256d near = _mm256_cvtps_pd(_mm_load_ps(n.box[r.near[i]][i]));
-    const __m256d far = _mm256_cvtps_pd(_mm_load_ps(n.box[1 - r.near[i]][i]));
+    const __m256d near = _mm256_cvtps_pd(_mm_load_ps(box_row(n, r.near_row[i])));
+    const __m256d far = _mm256_cvtps_pd(_mm_load_ps(box_row(n, r.far_row[i])));
     t0 = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(near, on), inv), t0);  // a NaN leaves t0
     t1 = _mm256_min_pd(_mm256_mul_pd(_mm256_sub_pd(far, of), inv), t1);
   }
