@@ -264,49 +264,52 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
   for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
   std::size_t live = n_lanes;
+  // The lanes in turn, round and round: one loop whose condition holds until the last ray is
+  // done, and the next lane chosen without a branch (a loop over the eight lanes inside one over
+  // rounds mispredicted its exit 1.6 times a ray).
+  std::size_t i = n_lanes - 1;
   while (live > 0) {
-    for (std::size_t i = 0; i < n_lanes; ++i) {
-      Lane& l = lanes[i];
-      if (!l.ray) continue;
-      if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
-        const Ray& ray = *l.ray;
-        visit_leaf(ray, l.slabs.screening_bound, l.leaf, l.leaf_count, mesh.vertices.data(),
-                   [&](const LeafFaceT& lf) {
-                     const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
-                     if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {
-                       l.best = h;
-                       l.best_face = &lf;
-                       l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
-                       l.t_bound_f = static_cast<float>(l.t_bound);
-                     }
-                     return false;
-                   });
-        l.leaf_count = 0;
-        continue;
-      }
-      bool stepped = false;
-      while (l.top > 0 && !stepped) {
-        const Entry e = l.stack[--l.top];
-        if (e.t_enter > l.t_bound_f) continue;  // t_bound shrank since it was pushed
-        prefetch_top(l.stack, l.top);
-        if (e.count > 0) {
-          l.leaf = static_cast<const LeafFaceT*>(e.at), l.leaf_count = e.count;
-          prefetch_vertices(l.leaf, l.leaf_count, mesh.vertices.data());
-        } else {
-          push_children(*static_cast<const NodeT*>(e.at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
-        }
-        stepped = true;
-      }
-      if (stepped) continue;
-      // The stack is empty: the ray is done.
-      if (l.best) detail::complete_point(*l.ray, mesh, *l.best, l.best_face->v);
-      *l.out = l.best;
-      if (next < rays.size()) {
-        start(l);
+    i = i + 1 == n_lanes ? 0 : i + 1;
+    Lane& l = lanes[i];
+    if (!l.ray) continue;
+    if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
+      const Ray& ray = *l.ray;
+      visit_leaf(ray, l.slabs.screening_bound, l.leaf, l.leaf_count, mesh.vertices.data(),
+                 [&](const LeafFaceT& lf) {
+                   const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
+                   if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {
+                     l.best = h;
+                     l.best_face = &lf;
+                     l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
+                     l.t_bound_f = static_cast<float>(l.t_bound);
+                   }
+                   return false;
+                 });
+      l.leaf_count = 0;
+      continue;
+    }
+    bool stepped = false;
+    while (l.top > 0 && !stepped) {
+      const Entry e = l.stack[--l.top];
+      if (e.t_enter > l.t_bound_f) continue;  // t_bound shrank since it was pushed
+      prefetch_top(l.stack, l.top);
+      if (e.count > 0) {
+        l.leaf = static_cast<const LeafFaceT*>(e.at), l.leaf_count = e.count;
+        prefetch_vertices(l.leaf, l.leaf_count, mesh.vertices.data());
       } else {
-        l.ray = nullptr;
-        --live;
+        push_children(*static_cast<const NodeT*>(e.at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
       }
+      stepped = true;
+    }
+    if (stepped) continue;
+    // The stack is empty: the ray is done.
+    if (l.best) detail::complete_point(*l.ray, mesh, *l.best, l.best_face->v);
+    *l.out = l.best;
+    if (next < rays.size()) {
+      start(l);
+    } else {
+      l.ray = nullptr;
+      --live;
     }
   }
 }
