@@ -151,7 +151,8 @@ Settings parse(std::string_view command, Args args, bool want_scene, Extra extra
   return s;
 }
 
-#if SNELL_CLI_HAVE_GEOMETRY
+// What trace and demo need (built only with both snell::geometry and snell::viz).
+#if SNELL_CLI_HAVE_GEOMETRY && SNELL_CLI_HAVE_VIZ
 std::string builtin_names() {
   std::string names;
   for (const BuiltinScene& b : builtin_scenes()) names += (names.empty() ? "" : ", ") + std::string(b.name);
@@ -166,7 +167,6 @@ Scene load_scene(const std::string& name) {
   throw InvalidInput(name + ": no such file, and no built-in scene of that name (built in: " +
                      builtin_names() + ")");
 }
-#endif
 
 /// "straw: 61 rays, 388 segments (120 refracted, 150 reflected, 12 TIR), 14 escaped, 30 cut, 2.1 ms".
 void print_summary(const std::string& name, const TraceResult& r) {
@@ -178,6 +178,7 @@ void print_summary(const std::string& name, const TraceResult& r) {
   for (std::size_t i = 0; i < r.rays.size(); ++i)
     if (!r.rays[i].error.empty()) std::fprintf(stderr, "  %s: %s\n", name.c_str(), r.rays[i].error.c_str());
 }
+#endif
 
 int run_guarded(std::string_view command, std::string_view usage, const auto& body) {
   try {

@@ -8,6 +8,12 @@
 // costs at most 2^-54; a pre-rounding error of at most 2^-54 keeps the result within 2^-53 of the
 // exact value. A Fresnel term with relative error at most 2^-52 before rounding is within 2 ulps,
 // 2.5 after rounding, 3 from the correctly rounded reference: inside the promised 4.
+// The bitwise & and | on bools here and in refraction_kernel.hpp are deliberate (no branches, so
+// that the batch loops vectorise): Clang's warning that they might have meant && and || is off.
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wbitwise-instead-of-logical"
+#endif
+
 #include <snell/core/exactness.hpp>
 #include <snell/core/refraction.hpp>
 

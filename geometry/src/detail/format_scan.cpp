@@ -24,7 +24,7 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw InvalidInput(what); }
 
-std::uint32_t byteswap32(std::uint32_t v) {  // std::byteswap is C++23
+[[maybe_unused]] std::uint32_t byteswap32(std::uint32_t v) {  // std::byteswap is C++23; big-endian hosts only
   return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
 }
 
