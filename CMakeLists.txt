@@ -34,8 +34,10 @@ if(SNELL_BUILD_FUZZ)
   endif()
   # Every snell library is instrumented for coverage and checked by ASan and UBSan; the fuzz
   # targets add the libFuzzer driver (fuzz/CMakeLists.txt).
+  # -Wno-pass-failed: the instrumentation keeps clang from vectorising refraction.cpp's
+  # `omp simd` loops, which it reports for each; the release build vectorises them.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -Wno-pass-failed)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
