@@ -392,8 +392,10 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   for (std::size_t k = 0; k < 3; ++k) anchor_[k] = 0.5 * vbox[k] - 0.5 * vbox[k + 3];
   // How far the vertices lie from the anchor, in max norm, rounded up (the leaves' screening
   // bound, detail::screening_bound): each difference is rounded by at most u of it.
-  for (std::size_t k = 0; k < 3; ++k)
-    vertex_radius_ = std::max({vertex_radius_, (-vbox[k + 3] - anchor_[k]) * (1 + 0x1p-50), (anchor_[k] - vbox[k]) * (1 + 0x1p-50)});
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double above = -vbox[k + 3] - anchor_[k], below = anchor_[k] - vbox[k];  // hi − anchor, anchor − lo
+    vertex_radius_ = std::max({vertex_radius_, above * (1 + 0x1p-50), below * (1 + 0x1p-50)});
+  }
   // Allocated uninitialised and each face's entry constructed by the parallel loop that fills it:
   // a vector would construct them all first, on one thread, touching every page serially.
   struct Release {

@@ -21,10 +21,11 @@
 // its vertices directly rather than through a face order and the mesh's face array, and it
 // issues all its vertex loads before its first test; its faces are then screened in one
 // branch-free pass by the certified test's own edge filter, against one bound for the ray and
-// the whole mesh (a face two of whose edge signs it certifies opposite is skipped). The traversal is bound by memory latency
-// on large meshes, so first_hits interleaves up to eight rays (a traversal step of each in turn,
-// each step prefetching what its ray needs next), and first_hit is that loop for one ray; the
-// nodes and leaf copies are in memory advised for 2 MB pages (fewer TLB misses on large meshes).
+// the whole mesh (a face two of whose edge signs it certifies opposite is skipped). The
+// traversal is bound by memory latency on large meshes, so first_hits interleaves up to eight
+// rays (a traversal step of each in turn, each step prefetching what its ray needs next), and
+// first_hit is that loop for one ray; the nodes and leaf copies are in memory advised for 2 MB
+// pages (fewer TLB misses on large meshes).
 // Memory: 128 bytes per node (about 0.11 nodes per face, leaves of up to 6 faces), 16 bytes per
 // face for the leaf copies, plus the mesh itself (12 bytes per face, 24 per vertex): about 54
 // bytes per face for a closed mesh (measured in intersect_bench).
