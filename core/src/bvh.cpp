@@ -43,7 +43,16 @@ constexpr double u = 0x1p-53;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double gamma3 = 3 * u / (1 - 3 * u);
 constexpr int kBins = 16;
-constexpr int kMaxDepth = 96;  // beyond this a node becomes a leaf, however many faces it holds
+// Beyond this many binary splits a range is split at its median, not by SAH, until it fits a
+// leaf: at most 29 more (a count below 2^32 halved down to 15 or fewer).
+constexpr int kMaxDepth = 96;
+constexpr int kMaxMedianDepth = 29;
+// Faces a leaf may hold: the counts a traversal stack entry's reference holds in its low four
+// bits (Entry, below).
+constexpr int kMaxLeafSize = 15;
+// The traversal's references are 32-bit byte offsets: of nodes (128 bytes) and of leaf face
+// copies (16 bytes).
+constexpr std::size_t kMaxNodes = std::size_t{1} << 25, kMaxFaces = std::size_t{1} << 28;
 constexpr std::uint32_t kParallelBoundsThreshold = 1u << 16;
 
 // Four floats, x, y, z and a fourth lane the build carries along but never reads: the boxes and
@@ -214,7 +223,8 @@ struct Builder {
       r.leaf = true;
       return false;
     };
-    if (count <= 2 || r.depth >= kMaxDepth) return make_leaf();
+    if (count <= 2 || (r.depth >= kMaxDepth && count <= static_cast<std::uint32_t>(options.max_leaf_size)))
+      return make_leaf();
 
     // The axis of largest centroid extent, binned SAH along it.
     const Vec3d extent{double(cbounds.hi[0]) - cbounds.lo[0], double(cbounds.hi[1]) - cbounds.lo[1],
@@ -223,7 +233,7 @@ struct Builder {
     std::uint32_t mid = begin;
     Bounds split_bounds[2];  // of the two sides of a split at a bin boundary
     bool split_by_bins = false;
-    if (extent[axis] > 0) {
+    if (extent[axis] > 0 && r.depth < kMaxDepth) {
       std::array<Box, kBins> bin_box, bin_cbox;
       std::array<std::uint32_t, kBins> bin_count{};
       // No more bins than faces: the sweep's cost grows with the bins, and most nodes are near
@@ -286,7 +296,7 @@ struct Builder {
         split_by_bins = true;
       }
     }
-    if (mid == begin || mid == end) {  // all centroids in one bin (or coincident): median split
+    if (mid == begin || mid == end) {  // all centroids in one bin (or coincident), or deep: median split
       mid = begin + count / 2;
       split_by_bins = false;
       std::nth_element(prims + begin, prims + mid, prims + end,
@@ -366,9 +376,13 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   __builtin_cpu_init();  // also when a Bvh is built before main, as a static's constructor
   use_avx2_ = options.allow_avx2 && __builtin_cpu_supports("x86-64-v3");
 #endif
+  if (options.max_leaf_size < 1 || options.max_leaf_size > kMaxLeafSize)
+    throw InvalidInput("Bvh: BvhOptions::max_leaf_size is " + std::to_string(options.max_leaf_size) +
+                       ", not in 1.." + std::to_string(kMaxLeafSize));
   const std::size_t nf = mesh_.faces.size();
-  if (nf >= std::numeric_limits<std::uint32_t>::max() / 2)
-    throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index");
+  if (nf > kMaxFaces)
+    throw InvalidInput("Bvh: " + std::to_string(nf) + " faces are more than a Bvh can index (" +
+                       std::to_string(kMaxFaces) + ")");
   if (nf == 0) return;
   // The anchor: the centre of the vertices' box, in double (any value would be correct; near the
   // centre keeps the float boxes tight however far the mesh is from the origin: a float box at
@@ -434,6 +448,9 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     }
     node.count[0] = static_cast<std::uint32_t>(nf);
   }
+  if (builder.next_node.load() > kMaxNodes)
+    throw InvalidInput("Bvh: " + std::to_string(nf) + " faces need " + std::to_string(builder.next_node.load()) +
+                       " nodes, more than a Bvh can index (" + std::to_string(kMaxNodes) + ")");
   reserve_huge(nodes_, builder.next_node.load());
   nodes_.assign(node_storage.get(), node_storage.get() + builder.next_node.load());
   reserve_huge(leaf_faces_, nf);
@@ -461,6 +478,9 @@ std::string Bvh::check_bounds() const {
         }
         return true;
       };
+      if (n.count[s] > static_cast<std::uint32_t>(kMaxLeafSize))
+        return where + " is a leaf of " + std::to_string(n.count[s]) + " faces, more than " +
+               std::to_string(kMaxLeafSize);
       if (n.count[s] > 0) {
         for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
           const LeafFace& lf = leaf_faces_[j];
@@ -609,109 +629,83 @@ template <class NodeT>
 
 namespace {
 
-// A traversal stack entry: where a node, or (count > 0) a leaf's first face copy, is, and the
-// entry distance its box test found, so that an entry popped after t_bound shrank is dropped
-// without testing its box again. The address rather than an index, so that fetching the next
-// entry's lines is two prefetches of it (selecting and scaling the index by kind took ~20
-// instructions a pop). The distance is rounded to float, to nearest, and compared with the
-// bound rounded the same way: the rounding is monotone, so an entry is dropped only when its
-// double distance exceeds the bound (never one that may hold a nearer hit).
+// A traversal stack entry, 8 bytes: which node or leaf (a reference, below) and the key of
+// the entry distance its box test found, so that an entry popped after t_bound shrank is dropped
+// without testing its box again. Half the size of an entry holding the address, so that a
+// node's four entries are made in one vector, sorted there and stored together (an entry of
+// 16 bytes was placed by a table lookup and four scattered stores).
+//
+// A reference is a byte offset, so that an address is one addition: a node's from the first
+// node (a multiple of 128, its low four bits 0), or a leaf's first face copy's from the first
+// copy (a multiple of 16) with the leaf's face count (1 to kMaxLeafSize) in its low four bits.
+// 0 is the root, which is nobody's child: a node's empty slot. The Bvh checks that its offsets
+// fit in 32 bits.
+//
+// The key is distance_key of the distance rounded to float (to nearest), with its low two bits
+// replaced by the child's slot, so that the keys of a node's children are distinct and sort as
+// integers; an entry is dropped when key >> 2 exceeds the bound's distance_key >> 2. Both the
+// rounding and distance_key are monotone and >> 2 is a floor, so an entry is dropped only when
+// its double distance exceeds the bound (never one that may hold a nearer hit).
 struct Entry {
-  const void* at;  // a NodeT, or the first of count LeafFaceT
-  std::uint32_t count;
-  float t_enter;
+  std::uint32_t ref;
+  std::int32_t key;
 };
-constexpr std::size_t kStackSize = 3 * kMaxDepth + 8;
+// A node's visit pops one entry and pushes up to four, and a node is at least one binary split
+// below its parent; the last visit writes four entries from the top.
+constexpr std::size_t kStackSize = 3 * (kMaxDepth + kMaxMedianDepth) + 8;
+
+// An integer that orders as the float does (for all but NaN, which no distance is): the bits
+// for x >= 0, the bits with the magnitude's reversed for x < 0; -0 is made +0 first (x + 0).
+[[gnu::always_inline]] inline std::int32_t distance_key(float x) {
+  const std::int32_t b = std::bit_cast<std::int32_t>(x + 0.0f);
+  return b ^ static_cast<std::int32_t>(static_cast<std::uint32_t>(b >> 31) >> 1);
+}
+
+// Where a reference points, and how many faces a leaf's has (0: a node).
+[[gnu::always_inline]] inline std::uint32_t ref_count(std::uint32_t ref) { return ref & 15; }
+template <class NodeT, class LeafFaceT>
+[[gnu::always_inline]] inline const char* ref_address(std::uint32_t ref, const NodeT* nodes, const LeafFaceT* leaf_faces) {
+  const char* base = ref_count(ref) > 0 ? reinterpret_cast<const char*>(leaf_faces) : reinterpret_cast<const char*>(nodes);
+  return base + (ref & ~15u);
+}
 
 // Fetches what popping the top entry of a stack of top entries will need, two lines of it. On an
 // empty stack, stack[0] (always written: the root's entry, or one popped): a harmless fetch, and
 // no branch.
-[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top) {
-  const char* at = static_cast<const char*>(stack[top - (top > 0)].at);
+template <class NodeT, class LeafFaceT>
+[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top, const NodeT* nodes,
+                                                const LeafFaceT* leaf_faces) {
+  const char* at = ref_address(stack[top - (top > 0)].ref, nodes, leaf_faces);
   __builtin_prefetch(at);
   __builtin_prefetch(at + 64);
 }
 
-// The order to push a node's four children in, farthest entry first, from six comparisons of
-// their entry distances: bit 0-3 of the index say t0 > t1, t1 > t2, t2 > t3, t3 > t0, bits 4-5
-// t0 > t2, t1 > t3. Each pair's farther child is the one its bit names, or the other when the
-// bit is clear (so on a tie the other); the children are ordered by how many pairs they are
-// farther in, ties by slot. Entry k (2 bits each, farthest in the lowest) is the slot to push
-// k-th. For distinct distances this is their exact order; for ties, some order, every slot once.
-constexpr std::array<std::uint8_t, 64> make_push_orders() {
-  std::array<std::uint8_t, 64> orders{};
-  constexpr int pairs[6][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}, {1, 3}};
-  for (unsigned bits = 0; bits < 64; ++bits) {
-    int wins[4] = {0, 0, 0, 0};
-    for (unsigned p = 0; p < 6; ++p) ++wins[(bits >> p) & 1 ? pairs[p][0] : pairs[p][1]];
-    int slot[4] = {0, 1, 2, 3};
-    for (int i = 1; i < 4; ++i)  // by wins, descending; a stable sort keeps the slot order
-      for (int j = i; j > 0 && wins[slot[j - 1]] < wins[slot[j]]; --j) std::swap(slot[j - 1], slot[j]);
-    orders[bits] = static_cast<std::uint8_t>(slot[0] | slot[1] << 2 | slot[2] << 4 | slot[3] << 6);
-  }
-  return orders;
+// A node's children are pushed far to near (the nearest popped next) by sorting their four keys
+// in descending order with this network of five compare-exchanges, in three rounds: (0, 1) and
+// (2, 3), (0, 2) and (1, 3), then (1, 2). Without branches: which children a ray meets, and in
+// what order, is as good as random (an insertion sort and its loops mispredicted 13 times a ray,
+// cachegrind, icosphere 5). The x86-64-v3 copy makes each round one min, max and blend of a
+// vector of the four keys (bvh_traversal.inc); the baseline's, these scalar ones.
+constexpr void sort_descending(std::int32_t (&k)[4]) {
+  const auto exchange = [&](int i, int j) {
+    const std::int32_t hi = k[i] > k[j] ? k[i] : k[j], lo = k[i] > k[j] ? k[j] : k[i];
+    k[i] = hi, k[j] = lo;
+  };
+  exchange(0, 1), exchange(2, 3);
+  exchange(0, 2), exchange(1, 3);
+  exchange(1, 2);
 }
-constexpr std::array<std::uint8_t, 64> kPushOrders = make_push_orders();
-// Checked when compiling: every entry is an order of the four slots, and for each of the 24
-// ways to give four distinct distances to the slots, the entry their comparisons index lists
-// the slots by distance, farthest first.
-constexpr bool push_orders_are_exact() {
-  for (std::uint8_t order : kPushOrders) {
-    unsigned seen = 0;
-    for (int k = 0; k < 4; ++k) seen |= 1u << ((order >> (2 * k)) & 3);
-    if (seen != 0xf) return false;
-  }
-  int t[4] = {0, 1, 2, 3};  // t[s]: slot s's distance; every permutation in turn
-  for (int p = 0; p < 24; ++p) {
-    const auto gt = [&](int i, int j) { return unsigned{t[i] > t[j]}; };
-    const unsigned bits = gt(0, 1) | gt(1, 2) << 1 | gt(2, 3) << 2 | gt(3, 0) << 3 | gt(0, 2) << 4 | gt(1, 3) << 5;
-    for (int k = 0; k < 4; ++k)
-      if (t[(kPushOrders[bits] >> (2 * k)) & 3] != 3 - k) return false;
-    // The next permutation (in lexicographic order, as std::next_permutation).
-    int i = 2;
-    while (i >= 0 && t[i] > t[i + 1]) --i;
-    if (i < 0) break;
-    int j = 3;
-    while (t[j] < t[i]) --j;
-    std::swap(t[i], t[j]);
-    for (int a = i + 1, b = 3; a < b; ++a, --b) std::swap(t[a], t[b]);
+// Checked when compiling, by the 0-1 principle: a network of compare-exchanges that sorts every
+// sequence of zeros and ones sorts every sequence.
+constexpr bool sort_descending_sorts() {
+  for (int bits = 0; bits < 16; ++bits) {
+    std::int32_t k[4] = {bits & 1, (bits >> 1) & 1, (bits >> 2) & 1, (bits >> 3) & 1};
+    sort_descending(k);
+    if (k[0] < k[1] || k[1] < k[2] || k[2] < k[3]) return false;
   }
   return true;
 }
-static_assert(push_orders_are_exact());
-
-// Where each child goes, for an order index (6 bits, above) and the met children's mask (4 bits,
-// above them): bits 3s..3s+2 give child s's place above the stack top (the met in kPushOrders'
-// order, farthest at 0; an unmet child 4, a scratch place above them), bits 12-14 how many met.
-constexpr std::array<std::uint16_t, 1024> make_push_places() {
-  std::array<std::uint16_t, 1024> places{};
-  for (unsigned index = 0; index < 1024; ++index) {
-    const unsigned order = kPushOrders[index & 63], met = index >> 6;
-    unsigned place[4] = {4, 4, 4, 4}, m = 0;
-    for (unsigned k = 0; k < 4; ++k) {
-      const unsigned s = (order >> (2 * k)) & 3;
-      if ((met >> s) & 1) place[s] = m++;
-    }
-    places[index] = static_cast<std::uint16_t>(place[0] | place[1] << 3 | place[2] << 6 | place[3] << 9 | m << 12);
-  }
-  return places;
-}
-constexpr std::array<std::uint16_t, 1024> kPushPlaces = make_push_places();
-// Checked when compiling: for every entry, the met children take the places 0 .. m - 1, each
-// once, in kPushOrders' order, and the unmet the scratch place.
-constexpr bool push_places_follow_the_orders() {
-  for (unsigned index = 0; index < 1024; ++index) {
-    const unsigned order = kPushOrders[index & 63], met = index >> 6, places = kPushPlaces[index];
-    unsigned next_place = 0;
-    for (unsigned k = 0; k < 4; ++k) {
-      const unsigned s = (order >> (2 * k)) & 3, place = (places >> (3 * s)) & 7;
-      if (place != (((met >> s) & 1) ? next_place++ : 4)) return false;
-    }
-    if (places >> 12 != next_place) return false;
-  }
-  return true;
-}
-static_assert(push_places_follow_the_orders());
+static_assert(sort_descending_sorts());
 
 // The vertex loads of a leaf's faces are each a likely cache miss: issued for all of them (up to
 // 8 faces) before the first test needs one.

@@ -3,7 +3,7 @@
 // SNELL_BVH_AVX2 0, and, with GCC on x86-64, in namespace v3 with SNELL_BVH_AVX2 1 under
 // `#pragma GCC target("arch=x86-64-v3")`, which Bvh uses where the CPU has AVX2. Only what must
 // be compiled for the loop's instruction set is here: the loops, the push, whose box test and
-// child addresses the v3 copy writes in AVX2, and a leaf's visit, whose screening it writes in
+// sort the v3 copy writes in AVX2, and a leaf's visit, whose screening it writes in
 // AVX2 too (a function for AVX2 cannot be inlined into one compiled without it, and the
 // preprocessor does not see the pragma's target in C++). The helpers they inline (slab_ray,
 // prefetch_top, detail::faces_maybe_crossed, …) are in bvh.cpp, once. The two
@@ -18,7 +18,7 @@
 // 3,731 against 4,110 a ray; the baseline loop 4,470).
 template <class NodeT>
 [[gnu::always_inline]] inline unsigned box_hits_avx2(const NodeT& n, const SlabRay& r, double t_bound,
-                                                     double (&t_enter)[4]) {
+                                                     __m256d& t_enter) {
   constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
   __m256d t0 = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
   __m256d t1 = _mm256_set1_pd(std::numeric_limits<double>::infinity());
@@ -35,90 +35,76 @@ template <class NodeT>
   __m256d x = _mm256_max_pd(_mm256_mul_pd(t1, grow), _mm256_mul_pd(t1, shrink));
   e = _mm256_max_pd(e, _mm256_broadcast_sd(&r.t_min));
   x = _mm256_min_pd(x, _mm256_set1_pd(t_bound));
-  _mm256_store_pd(t_enter, e);
+  t_enter = e;
   return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(e, x, _CMP_LE_OQ)));
 }
 #endif
 
 // Tests node n's four boxes and pushes the children the ray may meet far to near (the nearest is
-// popped next), and fetches the nearest's lines. Without branches: which children a ray meets,
-// and in what order, is as good as random, and an insertion sort and its loops mispredicted 13
-// times a ray (cachegrind, icosphere 5). The order comes from kPushOrders (the distances
-// compared in float: rounding keeps their order or makes two equal), each child's place from
-// kPushPlaces; all four children are written, the unmet ones to a scratch place above the met,
-// and the stack top moves past the met ones only.
+// popped next), and fetches the nearest's lines. Without branches: the four entries are made,
+// their keys (Entry: the distance's key and the slot; an unmet child's the least, INT32_MIN and
+// the slot) sorted in descending order (sort_descending), and all four stored from the stack
+// top, which moves past the met ones only.
 template <class NodeT, class LeafFaceT>
 [[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
                                                  const NodeT* nodes, const LeafFaceT* leaf_faces,
                                                  Entry* stack, std::size_t& top) {
-  alignas(32) double t[4];
+  static_assert(sizeof(NodeT) == 128 && sizeof(LeafFaceT) == 16 && sizeof(Entry) == 8 && offsetof(Entry, key) == 4);
 #if SNELL_BVH_AVX2
-  unsigned mask = box_hits_avx2(n, r, t_bound, t);
-#else
-  unsigned mask = box_hits(n, r, t_bound, t);
-#endif
-  // An empty slot (first = count = 0: node 0, the root, is nobody's child) is missed by every
-  // ray whose origin bracket is finite; one at ±1e308 from the anchor could see NaN there.
-  // The distances are compared in float, so that one SSE comparison makes four of the six.
-#if defined(__SSE2__) && UINTPTR_MAX == UINT64_MAX
+  __m256d t_enter;
+  const unsigned hits = box_hits_avx2(n, r, t_bound, t_enter);
+  // The references (Entry): a leaf's (count > 0) first << 4 | count, a node's first << 7; an
+  // empty slot (first = count = 0: node 0, the root, is nobody's child) has 0, and is not met
+  // whatever its box (one at ±1e308 from the anchor could see NaN there).
   const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
   const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
   const __m128i zero = _mm_setzero_si128();
-  mask &= ~static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_or_si128(first, count), zero))));
-  const __m128d t01 = _mm_load_pd(&t[0]), t23 = _mm_load_pd(&t[2]);
-  const __m128 tf = _mm_movelh_ps(_mm_cvtpd_ps(t01), _mm_cvtpd_ps(t23));
-  const unsigned next = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x39))));
-  const unsigned across = static_cast<unsigned>(_mm_movemask_ps(_mm_cmpgt_ps(tf, _mm_shuffle_ps(tf, tf, 0x4e))));
-  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
-  // Each child's address, by masks: nodes + first, or (count > 0; counts are below 2^31) the
-  // leaf's faces, leaf_faces + first, in 64-bit lanes.
-  static_assert(sizeof(NodeT) == 128 && sizeof(LeafFaceT) == 16);
-  const __m128i leaf = _mm_cmpgt_epi32(count, zero);
-  const auto base = [](const void* p) { return static_cast<long long>(reinterpret_cast<std::uintptr_t>(p)); };
-#if SNELL_BVH_AVX2
-  // All four in one vector: the base chosen by the mask, the index scaled by a shift of 7 or 4
-  // (a third of the SSE2 selection's instructions).
-  const __m256i leaf4 = _mm256_cvtepi32_epi64(leaf);
-  const __m256i shift = _mm256_sub_epi64(_mm256_set1_epi64x(7), _mm256_and_si256(leaf4, _mm256_set1_epi64x(3)));
-  const __m256i at4 = _mm256_add_epi64(
-      _mm256_blendv_epi8(_mm256_set1_epi64x(base(nodes)), _mm256_set1_epi64x(base(leaf_faces)), leaf4),
-      _mm256_sllv_epi64(_mm256_cvtepu32_epi64(first), shift));
-  const __m128i at01 = _mm256_castsi256_si128(at4), at23 = _mm256_extracti128_si256(at4, 1);
+  const __m128i ref = _mm_blendv_epi8(_mm_slli_epi32(first, 7), _mm_or_si128(_mm_slli_epi32(first, 4), count),
+                                      _mm_cmpgt_epi32(count, zero));
+  const __m128i bit = _mm_setr_epi32(1, 2, 4, 8);
+  const __m128i met = _mm_andnot_si128(_mm_cmpeq_epi32(ref, zero),
+                                       _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(hits)), bit), bit));
+  // The keys: distance_key of each distance rounded to float, as the scalar one computes it.
+  const __m128i b = _mm_castps_si128(_mm_add_ps(_mm256_cvtpd_ps(t_enter), _mm_setzero_ps()));
+  const __m128i slot = _mm_setr_epi32(0, 1, 2, 3);
+  const __m128i key_met = _mm_or_si128(_mm_and_si128(_mm_xor_si128(b, _mm_srli_epi32(_mm_srai_epi32(b, 31), 1)),
+                                                     _mm_set1_epi32(~3)),
+                                       slot);
+  __m128i key = _mm_blendv_epi8(_mm_or_si128(_mm_set1_epi32(std::numeric_limits<std::int32_t>::min()), slot),
+                                key_met, met);
+  // sort_descending's rounds: each lane meets the lane the shuffle brings it and keeps the
+  // larger key where it is the pair's first.
+  __m128i partner = _mm_shuffle_epi32(key, 0xb1);  // (0, 1), (2, 3)
+  key = _mm_blend_epi32(_mm_max_epi32(key, partner), _mm_min_epi32(key, partner), 0b1010);
+  partner = _mm_shuffle_epi32(key, 0x4e);  // (0, 2), (1, 3)
+  key = _mm_blend_epi32(_mm_max_epi32(key, partner), _mm_min_epi32(key, partner), 0b1100);
+  partner = _mm_shuffle_epi32(key, 0xd8);  // (1, 2)
+  key = _mm_blend_epi32(_mm_max_epi32(key, partner), _mm_min_epi32(key, partner), 0b0100);
+  // Each sorted key's slot (its low two bits, which permutevar reads) picks its reference.
+  const __m128i sorted_ref = _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(ref), key));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top]), _mm_unpacklo_epi32(sorted_ref, key));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + 2]), _mm_unpackhi_epi32(sorted_ref, key));
+  top += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(met)))));
 #else
-  const __m128i node_base = _mm_set1_epi64x(base(nodes)), leaf_base = _mm_set1_epi64x(base(leaf_faces));
-  const auto address = [&](__m128i first2, __m128i leaf2) {
-    const __m128i node_at = _mm_add_epi64(node_base, _mm_slli_epi64(first2, 7));
-    const __m128i leaf_at = _mm_add_epi64(leaf_base, _mm_slli_epi64(first2, 4));
-    return _mm_or_si128(_mm_and_si128(leaf2, leaf_at), _mm_andnot_si128(leaf2, node_at));
-  };
-  const __m128i at01 = address(_mm_unpacklo_epi32(first, zero), _mm_unpacklo_epi32(leaf, leaf));
-  const __m128i at23 = address(_mm_unpackhi_epi32(first, zero), _mm_unpackhi_epi32(leaf, leaf));
-#endif
-  // The four entries {at, count, t_enter} made in registers and each stored to its place.
-  static_assert(sizeof(Entry) == 16 && offsetof(Entry, count) == 8 && offsetof(Entry, t_enter) == 12);
-  const __m128i ct01 = _mm_unpacklo_epi32(count, _mm_castps_si128(tf)), ct23 = _mm_unpackhi_epi32(count, _mm_castps_si128(tf));
-  const __m128i entry[4] = {_mm_unpacklo_epi64(at01, ct01), _mm_unpackhi_epi64(at01, ct01),
-                            _mm_unpacklo_epi64(at23, ct23), _mm_unpackhi_epi64(at23, ct23)};
-  for (std::size_t s = 0; s < 4; ++s)
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(&stack[top + ((places >> (3 * s)) & 7)]), entry[s]);
-#else
-  for (std::size_t s = 0; s < 4; ++s) mask &= ~(unsigned{(n.first[s] | n.count[s]) == 0} << s);
-  const float f[4] = {static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]),
-                      static_cast<float>(t[3])};
-  const unsigned next = unsigned{f[0] > f[1]} | unsigned{f[1] > f[2]} << 1 | unsigned{f[2] > f[3]} << 2 |
-                        unsigned{f[3] > f[0]} << 3;
-  const unsigned across = unsigned{f[0] > f[2]} | unsigned{f[1] > f[3]} << 1;
-  const unsigned places = kPushPlaces[next | (across & 3) << 4 | mask << 6];
+  alignas(16) double t[4];
+  const unsigned hits = box_hits(n, r, t_bound, t);
+  std::uint32_t ref[4];
+  std::int32_t key[4];
+  std::size_t met_count = 0;
   for (std::size_t s = 0; s < 4; ++s) {
-    const void* at = n.count[s] > 0 ? static_cast<const void*>(leaf_faces + n.first[s])
-                                    : static_cast<const void*>(nodes + n.first[s]);
-    stack[top + ((places >> (3 * s)) & 7)] = Entry{at, n.count[s], f[s]};
+    ref[s] = n.count[s] > 0 ? n.first[s] << 4 | n.count[s] : n.first[s] << 7;
+    const bool met = ((hits >> s) & 1) != 0 && ref[s] != 0;
+    const std::int32_t k = (distance_key(static_cast<float>(t[s])) & ~3) | static_cast<std::int32_t>(s);
+    key[s] = met ? k : std::numeric_limits<std::int32_t>::min() | static_cast<std::int32_t>(s);
+    met_count += met;
   }
+  sort_descending(key);
+  for (std::size_t k = 0; k < 4; ++k) stack[top + k] = Entry{ref[key[k] & 3], key[k]};
+  top += met_count;
 #endif
-  top += places >> 12;
   // The nearest met child's lines are fetched now (if none was met, the entry below's again:
   // harmless); the others' as the entry below each is popped.
-  prefetch_top(stack, top);
+  prefetch_top(stack, top, nodes, leaf_faces);
 }
 
 #if SNELL_BVH_AVX2
@@ -174,25 +160,23 @@ template <class LeafFaceT>
 }
 #endif
 
-// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, 32 at
-// a time, by the certified test's edge filter with the ray's screening bound:
+// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, all
+// in one pass, by the certified test's edge filter with the ray's screening bound:
 // detail::faces_maybe_crossed, or its AVX2 copy above) until visit returns true; returns whether
-// it did.
+// it did. A leaf holds at most kMaxLeafSize (15) faces.
 template <class LeafFaceT, class Visit>
 [[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, double screening_bound, const LeafFaceT* faces,
                                               std::uint32_t count, const Vec3d* vertices, Visit&& visit) {
+  static_assert(kMaxLeafSize <= 32);
+#if SNELL_BVH_AVX2
+  std::uint32_t maybe = faces_maybe_crossed_avx2(ray, screening_bound, vertices, faces, count);
+#else
+  std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces, count);
+#endif
   // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
   // faces and a test of each one's bit mispredicted three times a ray.
-  for (std::uint32_t base = 0; base < count; base += 32) {
-    const std::uint32_t n = std::min<std::uint32_t>(32, count - base);
-#if SNELL_BVH_AVX2
-    std::uint32_t maybe = faces_maybe_crossed_avx2(ray, screening_bound, vertices, faces + base, n);
-#else
-    std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces + base, n);
-#endif
-    for (; maybe != 0; maybe &= maybe - 1)
-      if (visit(faces[base + static_cast<std::uint32_t>(std::countr_zero(maybe))])) return true;
-  }
+  for (; maybe != 0; maybe &= maybe - 1)
+    if (visit(faces[std::countr_zero(maybe)])) return true;
   return false;
 }
 
@@ -208,17 +192,18 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
   const SlabRay r = slab_ray(ray, anchor, vertex_radius);
   std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
-  stack[top++] = {nodes, 0, static_cast<float>(ray.t_min)};
+  stack[top++] = {0, distance_key(static_cast<float>(ray.t_min)) & ~3};  // the root
   while (top > 0) {
     const Entry e = stack[--top];
-    prefetch_top(stack.data(), top);
-    if (e.count > 0) {
-      const LeafFaceT* faces = static_cast<const LeafFaceT*>(e.at);
-      prefetch_vertices(faces, e.count, vertices);
-      if (visit_leaf(ray, r.screening_bound, faces, e.count, vertices, visit)) return;
+    prefetch_top(stack.data(), top, nodes, leaf_faces);
+    const char* at = ref_address(e.ref, nodes, leaf_faces);
+    if (const std::uint32_t count = ref_count(e.ref); count > 0) {
+      const LeafFaceT* faces = reinterpret_cast<const LeafFaceT*>(at);
+      prefetch_vertices(faces, count, vertices);
+      if (visit_leaf(ray, r.screening_bound, faces, count, vertices, visit)) return;
       continue;
     }
-    push_children(*static_cast<const NodeT*>(e.at), r, t_bound, nodes, leaf_faces, stack.data(), top);
+    push_children(*reinterpret_cast<const NodeT*>(at), r, t_bound, nodes, leaf_faces, stack.data(), top);
   }
 }
 
@@ -239,7 +224,7 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     std::optional<Hit>* out;
     SlabRay slabs;
     double t_bound;
-    float t_bound_f;  // rounded to nearest, as the entries' distances (Entry)
+    std::int32_t bound_key;  // distance_key(float(t_bound)) >> 2, as entries are dropped (Entry)
     std::optional<Hit> best;
     const LeafFaceT* best_face;    // its corners: the mesh's copy is not in cache
     const LeafFaceT* leaf;        // a leaf whose vertices are being fetched,
@@ -255,11 +240,11 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     l.ray = &ray, l.out = &hits[next];
     ++next;
     l.slabs = slab_ray(ray, anchor, vertex_radius);
-    l.t_bound = ray.t_max, l.t_bound_f = static_cast<float>(ray.t_max);
+    l.t_bound = ray.t_max, l.bound_key = distance_key(static_cast<float>(ray.t_max)) >> 2;
     l.best.reset(), l.best_face = nullptr;
     l.leaf_count = 0;
     l.top = 0;
-    l.stack[l.top++] = {nodes, 0, static_cast<float>(ray.t_min)};
+    l.stack[l.top++] = {0, distance_key(static_cast<float>(ray.t_min)) & ~3};  // the root
   };
   for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
@@ -267,9 +252,10 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
   // The lanes in turn, round and round: one loop whose condition holds until the last ray is
   // done, and the next lane chosen without a branch (a loop over the eight lanes inside one over
   // rounds mispredicted its exit 1.6 times a ray).
-  std::size_t i = n_lanes - 1;
+  static_assert(std::has_single_bit(kLanes));
+  std::size_t i = kLanes - 1;
   while (live > 0) {
-    i = i + 1 == n_lanes ? 0 : i + 1;
+    i = (i + 1) & (kLanes - 1);  // lanes past n_lanes are idle
     Lane& l = lanes[i];
     if (!l.ray) continue;
     if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
@@ -281,7 +267,7 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
                      l.best = h;
                      l.best_face = &lf;
                      l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
-                     l.t_bound_f = static_cast<float>(l.t_bound);
+                     l.bound_key = distance_key(static_cast<float>(l.t_bound)) >> 2;
                    }
                    return false;
                  });
@@ -291,13 +277,14 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     bool stepped = false;
     while (l.top > 0 && !stepped) {
       const Entry e = l.stack[--l.top];
-      if (e.t_enter > l.t_bound_f) continue;  // t_bound shrank since it was pushed
-      prefetch_top(l.stack, l.top);
-      if (e.count > 0) {
-        l.leaf = static_cast<const LeafFaceT*>(e.at), l.leaf_count = e.count;
+      if ((e.key >> 2) > l.bound_key) continue;  // t_bound shrank since it was pushed
+      prefetch_top(l.stack, l.top, nodes, leaf_faces);
+      const char* at = ref_address(e.ref, nodes, leaf_faces);
+      if (const std::uint32_t count = ref_count(e.ref); count > 0) {
+        l.leaf = reinterpret_cast<const LeafFaceT*>(at), l.leaf_count = count;
         prefetch_vertices(l.leaf, l.leaf_count, mesh.vertices.data());
       } else {
-        push_children(*static_cast<const NodeT*>(e.at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
+        push_children(*reinterpret_cast<const NodeT*>(at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
       }
       stepped = true;
     }

@@ -279,7 +279,7 @@ TEST_P(BvhTraversals, AgreesWithBruteForceOnRandomRays) {
 
 TEST_P(BvhTraversals, EveryBuildShapeAgreesWithBruteForce) {
   // The build's paths: every subtree split in parallel (parallel_threshold 1), leaves of one face
-  // and of up to 16, and ranges whose centroids all coincide (twelve copies of one triangle: no
+  // and of up to 15, and ranges whose centroids all coincide (twelve copies of one triangle: no
   // extent to bin, so median splits down to leaves of one or two). Each tree must contain its
   // faces and answer as a loop over every face does.
   TriangleMesh mesh;
@@ -294,7 +294,7 @@ TEST_P(BvhTraversals, EveryBuildShapeAgreesWithBruteForce) {
   std::vector<Ray> rays;
   for (int i = 0; i < 1500; ++i)
     rays.push_back({{uni(rng) * 45, uni(rng) * 2, uni(rng) * 2}, {uni(rng), uni(rng) * 0.05, uni(rng) * 0.05}});
-  for (BvhOptions options : {BvhOptions{1, 1}, BvhOptions{16, 1}, BvhOptions{6, 1}, BvhOptions{}}) {
+  for (BvhOptions options : {BvhOptions{1, 1}, BvhOptions{15, 1}, BvhOptions{6, 1}, BvhOptions{}}) {
     options.allow_avx2 = traversal().allow_avx2;
     const Bvh bvh(mesh, options);
     ASSERT_EQ(bvh.check_bounds(), "") << options.max_leaf_size;
@@ -513,6 +513,11 @@ TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {
   EXPECT_NE(message([&] { bvh.any_hit({{0, 0, 0}, {std::nan(""), 0, 1}}); }).find("not finite"), std::string::npos);
   EXPECT_NE(message([&] { bvh.all_crossings({{0, 0, 0}, {0, 0, 1}, 2, 1}); }).find("t_min"), std::string::npos);
   EXPECT_FALSE(Bvh(TriangleMesh{}).first_hit({{0, 0, 0}, {0, 0, 1}}));  // empty mesh: no hits
+  // A leaf holds 1 to 15 faces (the traversal's references keep the count in four bits).
+  for (const int size : {0, -3, 16, 1000})
+    EXPECT_NE(message([&] { Bvh b(octahedron(), BvhOptions{size}); }).find("max_leaf_size is " + std::to_string(size)),
+              std::string::npos)
+        << size;
 }
 
 }  // namespace

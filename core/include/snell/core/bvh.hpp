@@ -10,19 +10,19 @@
 // subtrees built in parallel with TBB. Boxes are stored in float relative to an anchor (the
 // centre of the vertices' box), rounded outward, so they contain their faces exactly and stay
 // tight however far the mesh lies from the origin.
-// Traversal: slab tests in double, four boxes per node (SSE2; one AVX2 vector in the loop
-// compiled for x86-64-v3, chosen at run time where the CPU has it), the ray's origin bracketed against
-// the anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped
-// because of rounding: the tree only prunes, and every decision about a face — crossed or not,
-// which crossing is nearer — is the exact one of intersect.hpp. Children are visited near to
-// far, pushed without branches in an order looked up from their entry distances' comparisons,
-// and a box entered beyond the current hit's upper bound (t + t_error) is dropped. A leaf's
-// faces are copied in leaf order (corner indices and face index, 16 bytes), so that a leaf loads
-// its vertices directly rather than through a face order and the mesh's face array, and it
-// issues all its vertex loads before its first test; its faces are then screened in one
-// branch-free pass by the certified test's own edge filter, against one bound for the ray and
-// the whole mesh (a face two of whose edge signs it certifies opposite is skipped). The
-// traversal is bound by memory latency on large meshes, so first_hits interleaves up to eight
+// Traversal: slab tests in double, four boxes per node (SSE2; one AVX2 vector in the loop compiled
+// for x86-64-v3, chosen at run time where the CPU has it), the ray's origin bracketed against the
+// anchor's rounding and each interval widened by 2γ3 (Ize 2013), so a box is never skipped because
+// of rounding: the tree only prunes, and every decision about a face — crossed or not, which
+// crossing is nearer — is the exact one of intersect.hpp. Children are visited near to far, pushed
+// without branches (8-byte stack entries, a node's four sorted in one vector by their entry
+// distances' keys and stored together), and a box entered beyond the current hit's upper bound
+// (t + t_error) is dropped. A leaf's faces are copied in leaf order (corner indices and face index,
+// 16 bytes), so that a leaf loads its vertices directly rather than through a face order and the
+// mesh's face array, and it issues all its vertex loads before its first test; its faces are then
+// screened in one branch-free pass by the certified test's own edge filter, against one bound for
+// the ray and the whole mesh (a face two of whose edge signs it certifies opposite is skipped).
+// The traversal is bound by memory latency on large meshes, so first_hits interleaves up to eight
 // rays (a traversal step of each in turn, each step prefetching what its ray needs next), and
 // first_hit is that loop for one ray; the nodes and leaf copies are in memory advised for 2 MB
 // pages (fewer TLB misses on large meshes).
@@ -31,7 +31,8 @@
 // bytes per face for a closed mesh (measured in intersect_bench).
 //
 // Bad input throws snell::InvalidInput: a face index out of range or a non-finite vertex when
-// building (naming the face or vertex), a non-finite or zero direction, a non-finite origin or
+// building (naming the face or vertex), a max_leaf_size outside 1..15 or more than 2^28 faces
+// (the traversal's 32-bit references); a non-finite or zero direction, a non-finite origin or
 // t_min > t_max when querying.
 #include <snell/core/error.hpp>
 #include <snell/core/intersect.hpp>
@@ -48,7 +49,7 @@
 namespace snell {
 
 struct BvhOptions {
-  int max_leaf_size = 6;          ///< faces per leaf at most (SAH may stop earlier)
+  int max_leaf_size = 6;          ///< faces per leaf at most, 1 to 15 (SAH may stop earlier)
   int parallel_threshold = 4096;  ///< subtrees with more faces than this are built in parallel
   /// Where the CPU has AVX2 (x86-64-v3), traverse with the loop compiled for it; false: the
   /// baseline x86-64 loop everywhere. Both give bit-identical answers (tests compare them).
