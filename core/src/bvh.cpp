@@ -50,9 +50,8 @@ constexpr int kMaxMedianDepth = 29;
 // Faces a leaf may hold: the counts a traversal stack entry's reference holds in its low four
 // bits (Entry, below).
 constexpr int kMaxLeafSize = 15;
-// The traversal's references are 32-bit byte offsets: of nodes (128 bytes) and of leaf face
-// copies (16 bytes).
-constexpr std::size_t kMaxNodes = std::size_t{1} << 25, kMaxFaces = std::size_t{1} << 28;
+// The traversal's references are 32-bit byte offsets into the nodes and leaf face copies.
+constexpr std::size_t kMaxStorageBytes = (std::size_t{1} << 32) - 128, kMaxFaces = std::size_t{1} << 28;
 constexpr std::uint32_t kParallelBoundsThreshold = 1u << 16;
 
 // Four floats, x, y, z and a fourth lane the build carries along but never reads: the boxes and
@@ -448,22 +447,36 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     }
     node.count[0] = static_cast<std::uint32_t>(nf);
   }
-  if (builder.next_node.load() > kMaxNodes)
+  if (builder.next_node.load() * sizeof(Node) + nf * sizeof(LeafFace) > kMaxStorageBytes)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces need " + std::to_string(builder.next_node.load()) +
-                       " nodes, more than a Bvh can index (" + std::to_string(kMaxNodes) + ")");
-  reserve_huge(nodes_, builder.next_node.load());
-  nodes_.assign(node_storage.get(), node_storage.get() + builder.next_node.load());
-  reserve_huge(leaf_faces_, nf);
-  leaf_faces_.resize(nf);
+                       " nodes, more than a Bvh can index (nodes and face copies in at most 2^32 bytes)");
+  // The face copies go past the nodes, a leaf's first then counting from the start.
+  constexpr std::size_t kFacesPerBlock = sizeof(Node) / sizeof(LeafFace);
+  static_assert(sizeof(Node) % sizeof(LeafFace) == 0 && alignof(Node) % alignof(LeafFace) == 0);
+  node_count_ = builder.next_node.load();
+  const std::size_t copy_blocks = (nf + kFacesPerBlock - 1) / kFacesPerBlock;
+  reserve_huge(storage_, node_count_ + copy_blocks);
+  storage_.assign(node_storage.get(), node_storage.get() + node_count_);
+  storage_.resize(node_count_ + copy_blocks);
+  const auto leaf_base = static_cast<std::uint32_t>(node_count_ * kFacesPerBlock);
+  for (std::size_t i = 0; i < node_count_; ++i)
+    for (std::size_t s = 0; s < 4; ++s)
+      if (storage_[i].count[s] > 0) storage_[i].first[s] += leaf_base;
+  LeafFace* copies = reinterpret_cast<LeafFace*>(storage_.data() + node_count_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
-      leaf_faces_[i] = {mesh_.faces[prims[i].face()], prims[i].face()};
+      new (&copies[i]) LeafFace{mesh_.faces[prims[i].face()], prims[i].face()};  // ends that Node's lifetime
   });
 }
 
+const Bvh::LeafFace* Bvh::leaf_faces() const {
+  return std::launder(reinterpret_cast<const LeafFace*>(storage_.data()));
+}
+
 std::string Bvh::check_bounds() const {
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    const Node& n = nodes_[i];
+  const LeafFace* copies = leaf_faces();
+  for (std::size_t i = 0; i < node_count_; ++i) {
+    const Node& n = storage_[i];
     for (std::size_t s = 0; s < 4; ++s) {
       if (n.box[0][0][s] > n.box[1][0][s]) continue;  // empty slot
       const std::string where = "node " + std::to_string(i) + " slot " + std::to_string(s);
@@ -483,14 +496,14 @@ std::string Bvh::check_bounds() const {
                std::to_string(kMaxLeafSize);
       if (n.count[s] > 0) {
         for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
-          const LeafFace& lf = leaf_faces_[j];
+          const LeafFace& lf = copies[j];
           if (lf.face >= mesh_.faces.size() || lf.v != mesh_.faces[lf.face])
             return where + " holds a copy of face " + std::to_string(lf.face) + " that is not the mesh's";
           for (std::uint32_t v : lf.v)
             if (!inside(mesh_.vertices[v])) return where + " does not contain vertex " + std::to_string(v);
         }
       } else {
-        const Node& c = nodes_[n.first[s]];
+        const Node& c = storage_[n.first[s]];
         for (std::size_t cs = 0; cs < 4; ++cs) {
           if (c.box[0][0][cs] > c.box[1][0][cs]) continue;
           for (std::size_t k = 0; k < 3; ++k)
@@ -504,7 +517,7 @@ std::string Bvh::check_bounds() const {
 }
 
 std::size_t Bvh::memory_bytes() const {
-  return nodes_.capacity() * sizeof(Node) + leaf_faces_.capacity() * sizeof(LeafFace) +
+  return storage_.capacity() * sizeof(Node) +
          mesh_.vertices.capacity() * sizeof(Vec3d) +
          mesh_.faces.capacity() * sizeof(TriangleMesh::Face);
 }
@@ -632,14 +645,14 @@ namespace {
 // A traversal stack entry, 8 bytes: which node or leaf (a reference, below) and the key of
 // the entry distance its box test found, so that an entry popped after t_bound shrank is dropped
 // without testing its box again. Half the size of an entry holding the address, so that a
-// node's four entries are made in one vector, sorted there and stored together (an entry of
-// 16 bytes was placed by a table lookup and four scattered stores).
+// node's four entries are made in one vector, sorted there and stored together (entries of
+// 16 bytes were placed by a table lookup and four scattered stores).
 //
-// A reference is a byte offset, so that an address is one addition: a node's from the first
-// node (a multiple of 128, its low four bits 0), or a leaf's first face copy's from the first
-// copy (a multiple of 16) with the leaf's face count (1 to kMaxLeafSize) in its low four bits.
-// 0 is the root, which is nobody's child: a node's empty slot. The Bvh checks that its offsets
-// fit in 32 bits.
+// A reference is a byte offset from the Bvh's storage (its nodes, then the leaves' face
+// copies), so that an address is one addition: a node's (a multiple of 128, its low four bits
+// 0), or a leaf's first face copy's (a multiple of 16) with the leaf's face count (1 to
+// kMaxLeafSize) in its low four bits. 0 is the root, which is nobody's child: a node's empty
+// slot. The Bvh checks that its storage fits 32-bit offsets.
 //
 // The key is distance_key of the distance rounded to float (to nearest), with its low two bits
 // replaced by the child's slot, so that the keys of a node's children are distinct and sort as
@@ -661,21 +674,17 @@ constexpr std::size_t kStackSize = 3 * (kMaxDepth + kMaxMedianDepth) + 8;
   return b ^ static_cast<std::int32_t>(static_cast<std::uint32_t>(b >> 31) >> 1);
 }
 
-// Where a reference points, and how many faces a leaf's has (0: a node).
+// How many faces a reference's leaf has (0: a node), and where it points.
 [[gnu::always_inline]] inline std::uint32_t ref_count(std::uint32_t ref) { return ref & 15; }
-template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline const char* ref_address(std::uint32_t ref, const NodeT* nodes, const LeafFaceT* leaf_faces) {
-  const char* base = ref_count(ref) > 0 ? reinterpret_cast<const char*>(leaf_faces) : reinterpret_cast<const char*>(nodes);
-  return base + (ref & ~15u);
+[[gnu::always_inline]] inline const char* ref_address(std::uint32_t ref, const void* storage) {
+  return static_cast<const char*>(storage) + (ref & ~15u);
 }
 
 // Fetches what popping the top entry of a stack of top entries will need, two lines of it. On an
 // empty stack, stack[0] (always written: the root's entry, or one popped): a harmless fetch, and
 // no branch.
-template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top, const NodeT* nodes,
-                                                const LeafFaceT* leaf_faces) {
-  const char* at = ref_address(stack[top - (top > 0)].ref, nodes, leaf_faces);
+[[gnu::always_inline]] inline void prefetch_top(const Entry* stack, std::size_t top, const void* storage) {
+  const char* at = ref_address(stack[top - (top > 0)].ref, storage);
   __builtin_prefetch(at);
   __builtin_prefetch(at + 64);
 }
@@ -746,11 +755,11 @@ namespace v3 {
 // The single-ray loop (bvh_traversal.inc's traverse), for this CPU.
 template <class Visit>
 void Bvh::traverse(const Ray& ray, Visit&& visit) const {
-  if (nodes_.empty()) return;
+  if (node_count_ == 0) return;
 #if SNELL_BVH_HAS_V3
-  if (use_avx2_) return v3::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
+  if (use_avx2_) return v3::traverse<Node, LeafFace>(storage_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
 #endif
-  baseline::traverse(nodes_.data(), leaf_faces_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
+  baseline::traverse<Node, LeafFace>(storage_.data(), mesh_.vertices.data(), anchor_, vertex_radius_, ray, visit);
 }
 
 std::optional<Hit> Bvh::first_hit(const Ray& ray) const {
@@ -772,14 +781,14 @@ void Bvh::first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hi
 // The loop of kLanes interleaved rays (bvh_traversal.inc's first_hits), for this CPU.
 template <std::size_t kLanes>
 void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
-  if (nodes_.empty()) {
+  if (node_count_ == 0) {
     std::fill(hits.begin(), hits.end(), std::nullopt);
     return;
   }
 #if SNELL_BVH_HAS_V3
-  if (use_avx2_) return v3::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
+  if (use_avx2_) return v3::first_hits<kLanes, Node, LeafFace>(storage_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
 #endif
-  baseline::first_hits<kLanes>(nodes_.data(), leaf_faces_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
+  baseline::first_hits<kLanes, Node, LeafFace>(storage_.data(), mesh_, anchor_, vertex_radius_, rays, hits);
 }
 
 bool Bvh::any_hit(const Ray& ray) const {

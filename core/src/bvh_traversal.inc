@@ -12,13 +12,13 @@
 
 #if SNELL_BVH_AVX2
 // box_hits in one AVX2 vector of four doubles (x86-64-v3): the same operations, in the same
-// order, on each lane, so the same entry distances and mask to the bit (maxpd and minpd return
+// order, on each lane, so the same entry distances and met boxes to the bit (maxpd and minpd return
 // the second operand on a NaN at either width; _CMP_LE_OQ is cmplepd's predicate). A tenth of
 // first_hits' instructions on icosphere 5, against box_hits compiled for x86-64-v3 (cachegrind:
 // 3,731 against 4,110 a ray; the baseline loop 4,470).
 template <class NodeT>
-[[gnu::always_inline]] inline unsigned box_hits_avx2(const NodeT& n, const SlabRay& r, double t_bound,
-                                                     __m256d& t_enter) {
+[[gnu::always_inline]] inline __m128i box_hits_avx2(const NodeT& n, const SlabRay& r, double t_bound,
+                                                    __m256d& t_enter) {
   constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
   __m256d t0 = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
   __m256d t1 = _mm256_set1_pd(std::numeric_limits<double>::infinity());
@@ -36,7 +36,9 @@ template <class NodeT>
   e = _mm256_max_pd(e, _mm256_broadcast_sd(&r.t_min));
   x = _mm256_min_pd(x, _mm256_set1_pd(t_bound));
   t_enter = e;
-  return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(e, x, _CMP_LE_OQ)));
+  // The comparison's four 64-bit masks as four 32-bit ones (each mask's low half).
+  const __m256i met = _mm256_castpd_si256(_mm256_cmp_pd(e, x, _CMP_LE_OQ));
+  return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(met, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
 }
 #endif
 
@@ -45,14 +47,13 @@ template <class NodeT>
 // their keys (Entry: the distance's key and the slot; an unmet child's the least, INT32_MIN and
 // the slot) sorted in descending order (sort_descending), and all four stored from the stack
 // top, which moves past the met ones only.
-template <class NodeT, class LeafFaceT>
-[[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound,
-                                                 const NodeT* nodes, const LeafFaceT* leaf_faces,
+template <class NodeT>
+[[gnu::always_inline]] inline void push_children(const NodeT& n, const SlabRay& r, double t_bound, const NodeT* storage,
                                                  Entry* stack, std::size_t& top) {
-  static_assert(sizeof(NodeT) == 128 && sizeof(LeafFaceT) == 16 && sizeof(Entry) == 8 && offsetof(Entry, key) == 4);
+  static_assert(sizeof(NodeT) == 128 && sizeof(Entry) == 8 && offsetof(Entry, key) == 4);
 #if SNELL_BVH_AVX2
   __m256d t_enter;
-  const unsigned hits = box_hits_avx2(n, r, t_bound, t_enter);
+  const __m128i hits = box_hits_avx2(n, r, t_bound, t_enter);  // all ones where the box is met
   // The references (Entry): a leaf's (count > 0) first << 4 | count, a node's first << 7; an
   // empty slot (first = count = 0: node 0, the root, is nobody's child) has 0, and is not met
   // whatever its box (one at ±1e308 from the anchor could see NaN there).
@@ -61,9 +62,7 @@ template <class NodeT, class LeafFaceT>
   const __m128i zero = _mm_setzero_si128();
   const __m128i ref = _mm_blendv_epi8(_mm_slli_epi32(first, 7), _mm_or_si128(_mm_slli_epi32(first, 4), count),
                                       _mm_cmpgt_epi32(count, zero));
-  const __m128i bit = _mm_setr_epi32(1, 2, 4, 8);
-  const __m128i met = _mm_andnot_si128(_mm_cmpeq_epi32(ref, zero),
-                                       _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int>(hits)), bit), bit));
+  const __m128i met = _mm_andnot_si128(_mm_cmpeq_epi32(ref, zero), hits);
   // The keys: distance_key of each distance rounded to float, as the scalar one computes it.
   const __m128i b = _mm_castps_si128(_mm_add_ps(_mm256_cvtpd_ps(t_enter), _mm_setzero_ps()));
   const __m128i slot = _mm_setr_epi32(0, 1, 2, 3);
@@ -104,7 +103,7 @@ template <class NodeT, class LeafFaceT>
 #endif
   // The nearest met child's lines are fetched now (if none was met, the entry below's again:
   // harmless); the others' as the entry below each is popped.
-  prefetch_top(stack, top, nodes, leaf_faces);
+  prefetch_top(stack, top, storage);
 }
 
 #if SNELL_BVH_AVX2
@@ -185,7 +184,7 @@ template <class LeafFaceT, class Visit>
 // own loop, first_hits below, which interleaves rays and lowers its bound as hits are found;
 // both push and fetch alike. The tree is not empty.
 template <class NodeT, class LeafFaceT, class Visit>
-void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vertices, const Vec3d& anchor,
+void traverse(const NodeT* storage, const Vec3d* vertices, const Vec3d& anchor,
               double vertex_radius,
               const Ray& ray, Visit&& visit) {
   const double t_bound = ray.t_max;
@@ -195,15 +194,15 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
   stack[top++] = {0, distance_key(static_cast<float>(ray.t_min)) & ~3};  // the root
   while (top > 0) {
     const Entry e = stack[--top];
-    prefetch_top(stack.data(), top, nodes, leaf_faces);
-    const char* at = ref_address(e.ref, nodes, leaf_faces);
+    prefetch_top(stack.data(), top, storage);
+    const char* at = ref_address(e.ref, storage);
     if (const std::uint32_t count = ref_count(e.ref); count > 0) {
-      const LeafFaceT* faces = reinterpret_cast<const LeafFaceT*>(at);
+      const LeafFaceT* faces = std::launder(reinterpret_cast<const LeafFaceT*>(at));
       prefetch_vertices(faces, count, vertices);
       if (visit_leaf(ray, r.screening_bound, faces, count, vertices, visit)) return;
       continue;
     }
-    push_children(*reinterpret_cast<const NodeT*>(at), r, t_bound, nodes, leaf_faces, stack.data(), top);
+    push_children(*std::launder(reinterpret_cast<const NodeT*>(at)), r, t_bound, storage, stack.data(), top);
   }
 }
 
@@ -216,7 +215,7 @@ void traverse(const NodeT* nodes, const LeafFaceT* leaf_faces, const Vec3d* vert
 // are those of the plain loop: the pruning is the same and the nearest hit is decided exactly.
 // The tree is not empty.
 template <std::size_t kLanes, class NodeT, class LeafFaceT>
-void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleMesh& mesh, const Vec3d& anchor,
+void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anchor,
                 double vertex_radius,
                 std::span<const Ray> rays, std::span<std::optional<Hit>> hits) {
   struct Lane {
@@ -278,13 +277,13 @@ void first_hits(const NodeT* nodes, const LeafFaceT* leaf_faces, const TriangleM
     while (l.top > 0 && !stepped) {
       const Entry e = l.stack[--l.top];
       if ((e.key >> 2) > l.bound_key) continue;  // t_bound shrank since it was pushed
-      prefetch_top(l.stack, l.top, nodes, leaf_faces);
-      const char* at = ref_address(e.ref, nodes, leaf_faces);
+      prefetch_top(l.stack, l.top, storage);
+      const char* at = ref_address(e.ref, storage);
       if (const std::uint32_t count = ref_count(e.ref); count > 0) {
-        l.leaf = reinterpret_cast<const LeafFaceT*>(at), l.leaf_count = count;
+        l.leaf = std::launder(reinterpret_cast<const LeafFaceT*>(at)), l.leaf_count = count;
         prefetch_vertices(l.leaf, l.leaf_count, mesh.vertices.data());
       } else {
-        push_children(*reinterpret_cast<const NodeT*>(at), l.slabs, l.t_bound, nodes, leaf_faces, l.stack, l.top);
+        push_children(*std::launder(reinterpret_cast<const NodeT*>(at)), l.slabs, l.t_bound, storage, l.stack, l.top);
       }
       stepped = true;
     }

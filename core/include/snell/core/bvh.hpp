@@ -73,7 +73,7 @@ class Bvh {
   /// Every crossing in (t_min, t_max], in exact order of t (ties by face index).
   std::vector<Hit> all_crossings(const Ray& ray) const;
 
-  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t node_count() const { return node_count_; }
   /// The instruction set the queries' traversal runs with: "x86-64-v3" or "baseline".
   const char* traversal_isa() const { return use_avx2_ ? "x86-64-v3" : "baseline"; }
   /// Empty if every box contains its faces and children exactly; else what is wrong (tests).
@@ -88,7 +88,9 @@ class Bvh {
   // which every ray misses.
   struct alignas(64) Node {
     float box[2][3][4];       ///< [lo, hi][axis][child], minus anchor_
-    std::uint32_t first[4];   ///< leaf: index into leaf_faces_; interior: index of the child node
+    std::uint32_t first[4];   ///< leaf: its first face copy's index in 16-byte units from storage_'s
+                              ///< start (node_count_ · 8 + its place in leaf order); interior: the
+                              ///< child node's index
     std::uint32_t count[4];   ///< leaf: number of faces (> 0); interior or empty slot: 0
   };
   static_assert(sizeof(Node) == 128);
@@ -109,8 +111,11 @@ class Bvh {
   TriangleMesh mesh_;
   Vec3d anchor_{0, 0, 0};  ///< the centre of the vertices' box, rounded: the origin of the node boxes
   double vertex_radius_ = 0;  ///< >= every vertex's distance from anchor_ in max norm
-  std::vector<Node> nodes_;
-  std::vector<LeafFace> leaf_faces_;
+  // The nodes, then the leaves' face copies (eight in each Node's 128 bytes past the last
+  // node), in one array: a traversal's reference to either is a byte offset from one base.
+  std::vector<Node> storage_;
+  std::size_t node_count_ = 0;
+  const LeafFace* leaf_faces() const;  ///< storage_ as face copies (Node::first indexes it)
   bool use_avx2_ = false;  ///< BvhOptions::allow_avx2 and the CPU has x86-64-v3
 };
 
