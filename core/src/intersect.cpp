@@ -52,7 +52,7 @@ ExactnessCounters& counters() { return exactness_counters(); }
 struct Estimate {
   double value, bound;
 };
-Estimate det3(const Vec3d& A, const Vec3d& B, const Vec3d& D) {
+[[gnu::always_inline]] inline Estimate det3(const Vec3d& A, const Vec3d& B, const Vec3d& D) {
   const double value = D.x * (A.y * B.z - A.z * B.y) + D.y * (A.z * B.x - A.x * B.z) +
                        D.z * (A.x * B.y - A.y * B.x);
   const double perm = std::fabs(D.x) * (std::fabs(A.y * B.z) + std::fabs(A.z * B.y)) +
@@ -218,6 +218,11 @@ std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& m
   return intersect_without_point(ray, mesh, face, mesh.faces[face]);
 }
 
+// The filtered paths of a hit, compiled also for x86-64-v3 and chosen at load time (the BVH's
+// queries call these once a ray or more), with det3 inlined into each: 3,004 -> 2,829
+// instructions a ray in first_hits (cachegrind, icosphere 5; 2,965 with det3 inlined but no
+// clones). With -ffp-contract=off (core/CMakeLists.txt) both give bit-identical results.
+[[gnu::target_clones("arch=x86-64-v3", "default")]]
 std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
                                            std::uint32_t face, const TriangleMesh::Face& F) {
   const Vec3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
@@ -278,6 +283,7 @@ void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit) {
   complete_point(ray, mesh, hit, mesh.faces[hit.face]);
 }
 
+[[gnu::target_clones("arch=x86-64-v3", "default")]]
 void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit, const TriangleMesh::Face& F) {
   const Vec3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
   const Vec3d &o = ray.origin, &d = ray.direction;
