@@ -794,8 +794,8 @@ void Bvh::trace_first_hits(std::span<const Ray> rays, std::span<std::optional<Hi
 bool Bvh::any_hit(const Ray& ray) const {
   check_ray(ray, "any_hit");
   bool found = false;
-  traverse(ray, [&](const LeafFace& f) {
-    found = detail::intersect_without_point(ray, mesh_, f.face, f.v).has_value();
+  traverse(ray, [&](const LeafFace& f, const detail::ScreenedEdges& edges, std::uint32_t lane) {
+    found = detail::intersect_without_point(ray, mesh_, f.face, f.v, &edges, lane).has_value();
     return found;
   });
   return found;
@@ -804,8 +804,8 @@ bool Bvh::any_hit(const Ray& ray) const {
 std::vector<Hit> Bvh::all_crossings(const Ray& ray) const {
   check_ray(ray, "all_crossings");
   std::vector<Hit> hits;
-  traverse(ray, [&](const LeafFace& f) {
-    if (auto h = detail::intersect_without_point(ray, mesh_, f.face, f.v)) hits.push_back(*h);
+  traverse(ray, [&](const LeafFace& f, const detail::ScreenedEdges& edges, std::uint32_t lane) {
+    if (auto h = detail::intersect_without_point(ray, mesh_, f.face, f.v, &edges, lane)) hits.push_back(*h);
     return false;
   });
   std::sort(hits.begin(), hits.end(),

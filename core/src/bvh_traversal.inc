@@ -115,11 +115,13 @@ static_assert(sizeof(Vec3d) == 3 * sizeof(double));
 // order, so the same bits as the two-lane copy's.
 template <class LeafFaceT>
 [[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed_avx2(const Ray& ray, double bound, const Vec3d* vertices,
-                                                                     const LeafFaceT* faces, std::uint32_t count) {
+                                                                     const LeafFaceT* faces, std::uint32_t count,
+                                                                     detail::ScreenedEdges& edges) {
   const Vec3d &o = ray.origin, &d = ray.direction;
   const __m256d o_[3] = {_mm256_set1_pd(o.x), _mm256_set1_pd(o.y), _mm256_set1_pd(o.z)};
   const __m256d dx = _mm256_set1_pd(d.x), dy = _mm256_set1_pd(d.y), dz = _mm256_set1_pd(d.z);
   const __m256d e = _mm256_set1_pd(bound), minus_e = _mm256_set1_pd(-bound);
+  edges.bound = bound;
   std::uint32_t mask = 0;
   for (std::uint32_t i = 0; i < count; i += 4) {
     // Lanes past the end repeat the last face; their bits are cleared below.
@@ -148,6 +150,7 @@ template <class LeafFaceT>
       return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, cx), _mm256_mul_pd(dy, cy)), _mm256_mul_pd(dz, cz));
     };
     const __m256d p_ab = edge_value(X[0], X[1]), p_bc = edge_value(X[1], X[2]), p_ca = edge_value(X[2], X[0]);
+    _mm256_store_pd(&edges.ab[i], p_ab), _mm256_store_pd(&edges.bc[i], p_bc), _mm256_store_pd(&edges.ca[i], p_ca);
     const __m256d positive = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(p_ab, e, _CMP_GT_OQ), _mm256_cmp_pd(p_bc, e, _CMP_GT_OQ)),
                                           _mm256_cmp_pd(p_ca, e, _CMP_GT_OQ));
     const __m256d negative = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(p_ab, minus_e, _CMP_LT_OQ), _mm256_cmp_pd(p_bc, minus_e, _CMP_LT_OQ)),
@@ -155,27 +158,31 @@ template <class LeafFaceT>
     // A lane's bit is set unless both signs are certified: the face may be crossed.
     mask |= (~static_cast<std::uint32_t>(_mm256_movemask_pd(_mm256_and_pd(positive, negative))) & 15u) << i;
   }
-  return count >= 32 ? mask : mask & ((1u << count) - 1);
+  return mask & ((1u << count) - 1);
 }
 #endif
 
-// Calls visit(face) for each of a leaf's faces the ray may cross (the others are ruled out, all
-// in one pass, by the certified test's edge filter with the ray's screening bound:
-// detail::faces_maybe_crossed, or its AVX2 copy above) until visit returns true; returns whether
-// it did. A leaf holds at most kMaxLeafSize (15) faces.
+// Calls visit(face, edges, lane) for each of a leaf's faces the ray may cross (the others are
+// ruled out, all in one pass, by the certified test's edge filter with the ray's screening
+// bound: detail::faces_maybe_crossed, or its AVX2 copy above; edges holds the values it
+// computed, the face's in lane `lane`, for the certified test) until visit returns true;
+// returns whether it did. A leaf holds at most kMaxLeafSize (15) faces.
 template <class LeafFaceT, class Visit>
 [[gnu::always_inline]] inline bool visit_leaf(const Ray& ray, double screening_bound, const LeafFaceT* faces,
                                               std::uint32_t count, const Vec3d* vertices, Visit&& visit) {
-  static_assert(kMaxLeafSize <= 32);
+  static_assert(kMaxLeafSize <= 16);
+  detail::ScreenedEdges edges;
 #if SNELL_BVH_AVX2
-  std::uint32_t maybe = faces_maybe_crossed_avx2(ray, screening_bound, vertices, faces, count);
+  std::uint32_t maybe = faces_maybe_crossed_avx2(ray, screening_bound, vertices, faces, count, edges);
 #else
-  std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces, count);
+  std::uint32_t maybe = detail::faces_maybe_crossed(ray, screening_bound, vertices, faces, count, edges);
 #endif
   // Over the faces the screening kept (about one a ray), not over all: a loop over a leaf's
   // faces and a test of each one's bit mispredicted three times a ray.
-  for (; maybe != 0; maybe &= maybe - 1)
-    if (visit(faces[std::countr_zero(maybe)])) return true;
+  for (; maybe != 0; maybe &= maybe - 1) {
+    const auto lane = static_cast<std::uint32_t>(std::countr_zero(maybe));
+    if (visit(faces[lane], edges, lane)) return true;
+  }
   return false;
 }
 
@@ -260,8 +267,8 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
     if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
       const Ray& ray = *l.ray;
       visit_leaf(ray, l.slabs.screening_bound, l.leaf, l.leaf_count, mesh.vertices.data(),
-                 [&](const LeafFaceT& lf) {
-                   const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v);
+                 [&](const LeafFaceT& lf, const detail::ScreenedEdges& edges, std::uint32_t lane) {
+                   const std::optional<Hit> h = detail::intersect_without_point(ray, mesh, lf.face, lf.v, &edges, lane);
                    if (h && (!l.best || nearer(ray, mesh, *h, *l.best))) {
                      l.best = h;
                      l.best_face = &lf;

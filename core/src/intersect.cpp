@@ -224,21 +224,34 @@ std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& m
 // clones). With -ffp-contract=off (core/CMakeLists.txt) both give bit-identical results.
 [[gnu::target_clones("arch=x86-64-v3", "default")]]
 std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
-                                           std::uint32_t face, const TriangleMesh::Face& F) {
+                                           std::uint32_t face, const TriangleMesh::Face& F,
+                                           const ScreenedEdges* screened, std::uint32_t lane) {
   const Vec3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
   const Vec3d &o = ray.origin, &d = ray.direction;
 
-  const Vec3d A = a - o, B = b - o, C = c - o;
-  const double A_max = max_norm(A), B_max = max_norm(B), C_max = max_norm(C);
-  const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
-  const Edge e_ab = edge(o, d, d1, A, A_max, a, F[0], B, B_max, b, F[1]);
-  const Edge e_bc = edge(o, d, d1, B, B_max, b, F[1], C, C_max, c, F[2]);
-  if (e_bc.sign != e_ab.sign) return std::nullopt;
-  const Edge e_ca = edge(o, d, d1, C, C_max, c, F[2], A, A_max, a, F[0]);
-  if (e_ca.sign != e_ab.sign) return std::nullopt;
-  // All three exactly zero: the ray lies in the face's plane (den = ΣP = 0). No crossing.
-  if (e_ab.exact_zero && e_bc.exact_zero && e_ca.exact_zero) return std::nullopt;
-  const int s = e_ab.sign;  // the sign of den
+  const Vec3d A = a - o;
+  int s = 0;  // the edges' common sign, which is den's
+  if (screened) {
+    // The screening's values of these same edge functions, each within screened->bound of the
+    // exact value: three beyond it with one sign are three certified signs (nearly every face a
+    // screening keeps), the other cases go through the edges' own filters below.
+    const double p_ab = screened->ab[lane], p_bc = screened->bc[lane], p_ca = screened->ca[lane];
+    const double e = screened->bound;
+    s = (p_ab > e && p_bc > e && p_ca > e) ? 1 : ((p_ab < -e && p_bc < -e && p_ca < -e) ? -1 : 0);
+  }
+  if (s == 0) {
+    const Vec3d B = b - o, C = c - o;
+    const double A_max = max_norm(A), B_max = max_norm(B), C_max = max_norm(C);
+    const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+    const Edge e_ab = edge(o, d, d1, A, A_max, a, F[0], B, B_max, b, F[1]);
+    const Edge e_bc = edge(o, d, d1, B, B_max, b, F[1], C, C_max, c, F[2]);
+    if (e_bc.sign != e_ab.sign) return std::nullopt;
+    const Edge e_ca = edge(o, d, d1, C, C_max, c, F[2], A, A_max, a, F[0]);
+    if (e_ca.sign != e_ab.sign) return std::nullopt;
+    // All three exactly zero: the ray lies in the face's plane (den = ΣP = 0). No crossing.
+    if (e_ab.exact_zero && e_bc.exact_zero && e_ca.exact_zero) return std::nullopt;
+    s = e_ab.sign;
+  }
 
   // t = num / den, filtered; where the filter cannot place t against t_min or t_max, exactly.
   // num = det[a - o, b - o, c - o] is evaluated as det[a - o, b - a, c - a] (equal exactly, by

@@ -54,22 +54,33 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));
   return edge_bound(R, R, std::fabs(ray.direction.x) + std::fabs(ray.direction.y) + std::fabs(ray.direction.z));
 }
 
+/// A leaf's faces' edge values as the screening computed them, lane i for face i (at most 16
+/// faces): edge_value of fl(a − o) and fl(b − o) for ab, and likewise bc and ca, each within
+/// `bound` (screening_bound, at least every edge's own filter bound) of the exact value.
+struct alignas(32) ScreenedEdges {
+  double ab[16], bc[16], ca[16];
+  double bound;
+};
+
 /// Bit i is set unless the ray certainly crosses no point of face i (faces[i].v: its corners'
-/// indices; count <= 32): cleared when two of its edge functions' values certify opposite signs
+/// indices; count <= 16): cleared when two of its edge functions' values certify opposite signs
 /// against bound (screening_bound: at least every edge's own filter bound), where
-/// intersect_without_point finds no crossing either. Branch-free, so that a leaf's
-/// faces are ruled out without the mispredicted branches of one test after another, and two
-/// faces at a time: 8 % fewer instructions in first_hits than one at a time (cachegrind,
-/// icosphere 5), half the time in a loop over cached faces (11 against 22 ns a face). Four at a
-/// time is the Bvh's x86-64-v3 copy (faces_maybe_crossed_avx2 in bvh_traversal.inc, with the
-/// corners loaded 16 bytes at a time); as 256-bit vector extensions here it was slower, on SSE2,
-/// where GCC splits them badly, and in an AVX2 build too (76 against 60 ns for six faces: the
-/// corners' element-by-element loads, not the arithmetic, bound it).
+/// intersect_without_point finds no crossing either. The values go to `edges`, for the
+/// certified test of the faces kept. Branch-free, so that a leaf's faces are ruled out without
+/// the mispredicted branches of one test after another, and two faces at a time: 8 % fewer
+/// instructions in first_hits than one at a time (cachegrind, icosphere 5), half the time in a
+/// loop over cached faces (11 against 22 ns a face). Four at a time is the Bvh's x86-64-v3 copy
+/// (faces_maybe_crossed_avx2 in bvh_traversal.inc, with the corners loaded 16 bytes at a time);
+/// as 256-bit vector extensions here it was slower, on SSE2, where GCC splits them badly, and in
+/// an AVX2 build too (76 against 60 ns for six faces: the corners' element-by-element loads, not
+/// the arithmetic, bound it).
 template <class FaceRef>
 [[gnu::always_inline]] inline std::uint32_t faces_maybe_crossed(const Ray& ray, double bound, const Vec3d* vertices,
-                                                                const FaceRef* faces, std::uint32_t count) {
+                                                                const FaceRef* faces, std::uint32_t count,
+                                                                ScreenedEdges& edges) {
   const Vec3d &o = ray.origin, &d = ray.direction;
   const Double2 e = {bound, bound};
+  edges.bound = bound;
   std::uint32_t mask = 0;
   for (std::uint32_t i = 0; i < count; i += 2) {
     // Lanes past the end repeat the last face; their bits are cleared below.
@@ -80,20 +91,27 @@ template <class FaceRef>
       for (std::size_t k = 0; k < 3; ++k)
         X[c][k] = Double2{vertices[F0[c]][k], vertices[F1[c]][k]} - o[k];
     const Double2 p_ab = edge_value(d, X[0], X[1]), p_bc = edge_value(d, X[1], X[2]), p_ca = edge_value(d, X[2], X[0]);
+    __builtin_memcpy(&edges.ab[i], &p_ab, sizeof p_ab);
+    __builtin_memcpy(&edges.bc[i], &p_bc, sizeof p_bc);
+    __builtin_memcpy(&edges.ca[i], &p_ca, sizeof p_ca);
     const Mask2 positive = (p_ab > e) | (p_bc > e) | (p_ca > e);
     const Mask2 negative = (p_ab < -e) | (p_bc < -e) | (p_ca < -e);
     const Mask2 maybe = ~(positive & negative);  // -1 where the face may be crossed
     mask |= static_cast<std::uint32_t>((maybe[0] & 1) | (maybe[1] & 2)) << i;
   }
-  return count >= 32 ? mask : mask & ((1u << count) - 1);
+  return mask & ((1u << count) - 1);
 }
 
 /// intersect() without the point: face, t, t_error, entering (point left at zero).
 std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
                                            std::uint32_t face);
-/// The same, given the face's corner indices (mesh.faces[face], which the Bvh keeps a copy of).
+/// The same, given the face's corner indices (mesh.faces[face], which the Bvh keeps a copy of),
+/// and, from the Bvh's screening, the face's edge values (lane `lane` of `screened`): where all
+/// three certify one sign against their bound, the test starts from that sign instead of
+/// evaluating the edges again (the same answer: a certified sign is the exact, non-zero sign).
 std::optional<Hit> intersect_without_point(const Ray& ray, const TriangleMesh& mesh,
-                                           std::uint32_t face, const TriangleMesh::Face& F);
+                                           std::uint32_t face, const TriangleMesh::Face& F,
+                                           const ScreenedEdges* screened = nullptr, std::uint32_t lane = 0);
 /// Fills hit.point, hit.point_error and hit.plane_error.
 void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit);
 /// The same, given the face's corner indices (mesh.faces[hit.face]).
