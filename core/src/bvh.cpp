@@ -470,7 +470,8 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
 }
 
 const Bvh::LeafFace* Bvh::leaf_faces() const {
-  return std::launder(reinterpret_cast<const LeafFace*>(storage_.data()));
+  if (node_count_ == 0) return nullptr;  // no faces
+  return std::launder(reinterpret_cast<const LeafFace*>(storage_.data() + node_count_));
 }
 
 std::string Bvh::check_bounds() const {
@@ -495,8 +496,9 @@ std::string Bvh::check_bounds() const {
         return where + " is a leaf of " + std::to_string(n.count[s]) + " faces, more than " +
                std::to_string(kMaxLeafSize);
       if (n.count[s] > 0) {
+        const std::size_t leaf_base = node_count_ * (sizeof(Node) / sizeof(LeafFace));  // first counts from storage_'s start
         for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
-          const LeafFace& lf = copies[j];
+          const LeafFace& lf = copies[j - leaf_base];
           if (lf.face >= mesh_.faces.size() || lf.v != mesh_.faces[lf.face])
             return where + " holds a copy of face " + std::to_string(lf.face) + " that is not the mesh's";
           for (std::uint32_t v : lf.v)

@@ -513,6 +513,7 @@ TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {
   EXPECT_NE(message([&] { bvh.any_hit({{0, 0, 0}, {std::nan(""), 0, 1}}); }).find("not finite"), std::string::npos);
   EXPECT_NE(message([&] { bvh.all_crossings({{0, 0, 0}, {0, 0, 1}, 2, 1}); }).find("t_min"), std::string::npos);
   EXPECT_FALSE(Bvh(TriangleMesh{}).first_hit({{0, 0, 0}, {0, 0, 1}}));  // empty mesh: no hits
+  EXPECT_EQ(Bvh(TriangleMesh{}).check_bounds(), "");
   // A leaf holds 1 to 15 faces (the traversal's references keep the count in four bits).
   for (const int size : {0, -3, 16, 1000})
     EXPECT_NE(message([&] { Bvh b(octahedron(), BvhOptions{size}); }).find("max_leaf_size is " + std::to_string(size)),

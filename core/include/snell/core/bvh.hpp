@@ -115,7 +115,7 @@ class Bvh {
   // node), in one array: a traversal's reference to either is a byte offset from one base.
   std::vector<Node> storage_;
   std::size_t node_count_ = 0;
-  const LeafFace* leaf_faces() const;  ///< storage_ as face copies (Node::first indexes it)
+  const LeafFace* leaf_faces() const;  ///< the first face copy, past the nodes (null: no faces)
   bool use_avx2_ = false;  ///< BvhOptions::allow_avx2 and the CPU has x86-64-v3
 };
 
