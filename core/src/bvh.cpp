@@ -451,14 +451,12 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces need " + std::to_string(builder.next_node.load()) +
                        " nodes, more than a Bvh can index (nodes and face copies in at most 2^32 bytes)");
   // The face copies go past the nodes, a leaf's first then counting from the start.
-  constexpr std::size_t kFacesPerBlock = sizeof(Node) / sizeof(LeafFace);
-  static_assert(sizeof(Node) % sizeof(LeafFace) == 0 && alignof(Node) % alignof(LeafFace) == 0);
   node_count_ = builder.next_node.load();
-  const std::size_t copy_blocks = (nf + kFacesPerBlock - 1) / kFacesPerBlock;
+  const std::size_t copy_blocks = (nf + kCopiesPerNode - 1) / kCopiesPerNode;
   reserve_huge(storage_, node_count_ + copy_blocks);
   storage_.assign(node_storage.get(), node_storage.get() + node_count_);
   storage_.resize(node_count_ + copy_blocks);
-  const auto leaf_base = static_cast<std::uint32_t>(node_count_ * kFacesPerBlock);
+  const auto leaf_base = static_cast<std::uint32_t>(node_count_ * kCopiesPerNode);
   for (std::size_t i = 0; i < node_count_; ++i)
     for (std::size_t s = 0; s < 4; ++s)
       if (storage_[i].count[s] > 0) storage_[i].first[s] += leaf_base;
@@ -496,7 +494,7 @@ std::string Bvh::check_bounds() const {
         return where + " is a leaf of " + std::to_string(n.count[s]) + " faces, more than " +
                std::to_string(kMaxLeafSize);
       if (n.count[s] > 0) {
-        const std::size_t leaf_base = node_count_ * (sizeof(Node) / sizeof(LeafFace));  // first counts from storage_'s start
+        const std::size_t leaf_base = node_count_ * kCopiesPerNode;  // first counts from storage_'s start
         for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
           const LeafFace& lf = copies[j - leaf_base];
           if (lf.face >= mesh_.faces.size() || lf.v != mesh_.faces[lf.face])
@@ -675,6 +673,16 @@ constexpr std::size_t kStackSize = 3 * (kMaxDepth + kMaxMedianDepth) + 8;
   const std::int32_t b = std::bit_cast<std::int32_t>(x + 0.0f);
   return b ^ static_cast<std::int32_t>(static_cast<std::uint32_t>(b >> 31) >> 1);
 }
+
+// The key of the root's entry (reference 0) for a ray entering at t_min, and the key of a bound
+// that an entry is dropped against: key >> 2 greater than it.
+[[gnu::always_inline]] inline std::int32_t root_key(double t_min) {
+  return distance_key(static_cast<float>(t_min)) & ~3;
+}
+[[gnu::always_inline]] inline std::int32_t bound_key(double t_bound) {
+  return distance_key(static_cast<float>(t_bound)) >> 2;
+}
+[[gnu::always_inline]] inline bool dropped(const Entry& e, std::int32_t bound_key) { return (e.key >> 2) > bound_key; }
 
 // How many faces a reference's leaf has (0: a node), and where it points.
 [[gnu::always_inline]] inline std::uint32_t ref_count(std::uint32_t ref) { return ref & 15; }

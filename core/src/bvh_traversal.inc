@@ -198,7 +198,7 @@ void traverse(const NodeT* storage, const Vec3d* vertices, const Vec3d& anchor,
   const SlabRay r = slab_ray(ray, anchor, vertex_radius);
   std::array<Entry, kStackSize> stack;
   std::size_t top = 0;
-  stack[top++] = {0, distance_key(static_cast<float>(ray.t_min)) & ~3};  // the root
+  stack[top++] = {0, root_key(ray.t_min)};  // the root
   while (top > 0) {
     const Entry e = stack[--top];
     prefetch_top(stack.data(), top, storage);
@@ -230,7 +230,7 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
     std::optional<Hit>* out;
     SlabRay slabs;
     double t_bound;
-    std::int32_t bound_key;  // distance_key(float(t_bound)) >> 2, as entries are dropped (Entry)
+    std::int32_t bound_key;  // bound_key(t_bound), which entries are dropped against (Entry)
     std::optional<Hit> best;
     const LeafFaceT* best_face;    // its corners: the mesh's copy is not in cache
     const LeafFaceT* leaf;        // a leaf whose vertices are being fetched,
@@ -246,11 +246,11 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
     l.ray = &ray, l.out = &hits[next];
     ++next;
     l.slabs = slab_ray(ray, anchor, vertex_radius);
-    l.t_bound = ray.t_max, l.bound_key = distance_key(static_cast<float>(ray.t_max)) >> 2;
+    l.t_bound = ray.t_max, l.bound_key = bound_key(ray.t_max);
     l.best.reset(), l.best_face = nullptr;
     l.leaf_count = 0;
     l.top = 0;
-    l.stack[l.top++] = {0, distance_key(static_cast<float>(ray.t_min)) & ~3};  // the root
+    l.stack[l.top++] = {0, root_key(ray.t_min)};  // the root
   };
   for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
@@ -273,7 +273,7 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
                      l.best = h;
                      l.best_face = &lf;
                      l.t_bound = std::min(ray.t_max, h->t + h->t_error);  // an upper bound on its t
-                     l.bound_key = distance_key(static_cast<float>(l.t_bound)) >> 2;
+                     l.bound_key = bound_key(l.t_bound);
                    }
                    return false;
                  });
@@ -283,7 +283,7 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
     bool stepped = false;
     while (l.top > 0 && !stepped) {
       const Entry e = l.stack[--l.top];
-      if ((e.key >> 2) > l.bound_key) continue;  // t_bound shrank since it was pushed
+      if (dropped(e, l.bound_key)) continue;  // t_bound shrank since it was pushed
       prefetch_top(l.stack, l.top, storage);
       const char* at = ref_address(e.ref, storage);
       if (const std::uint32_t count = ref_count(e.ref); count > 0) {

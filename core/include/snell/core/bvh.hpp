@@ -102,6 +102,9 @@ class Bvh {
     std::uint32_t face;
   };
   static_assert(sizeof(LeafFace) == 16);
+  /// Face copies in a Node's 128 bytes (storage_ holds them past the nodes).
+  static constexpr std::size_t kCopiesPerNode = sizeof(Node) / sizeof(LeafFace);
+  static_assert(sizeof(Node) % sizeof(LeafFace) == 0 && alignof(Node) % alignof(LeafFace) == 0);
 
   template <class Visit>
   void traverse(const Ray& ray, Visit&& visit) const;
