@@ -61,6 +61,32 @@ struct Estimate {
   return {value, 8 * u * perm + kTiny};
 }
 
+// det3(a - o, b - o, d), det3(b - o, c - o, d) and det3(c - o, a - o, d) (the edge functions
+// P(a, b), P(b, c), P(c, a) and their bounds) in lanes 0, 1, 2 of one vector of four doubles
+// (lane 3 repeats lane 0): each lane does det3's operations in its order, so the same bits, in a
+// third of the instructions (an AVX2 vector in complete_point's x86-64-v3 clone, two SSE2 halves
+// in the default one).
+using Double4 = double __attribute__((vector_size(32)));
+struct EdgeEstimates {
+  Double4 value, bound;
+};
+[[gnu::always_inline]] inline EdgeEstimates edge_estimates(const Vec3d& a, const Vec3d& b, const Vec3d& c,
+                                                           const Vec3d& o, const Vec3d& d) {
+  Double4 X[3], Y[3];  // [axis]: the edges' first and second corners − o, an edge per lane
+  for (std::size_t k = 0; k < 3; ++k) {
+    X[k] = Double4{a[k], b[k], c[k], a[k]} - o[k];
+    Y[k] = __builtin_shufflevector(X[k], X[k], 1, 2, 0, 1);
+  }
+  const Double4 value = d.x * (X[1] * Y[2] - X[2] * Y[1]) + d.y * (X[2] * Y[0] - X[0] * Y[2]) +
+                        d.z * (X[0] * Y[1] - X[1] * Y[0]);
+  // The products' magnitudes (the sign bit cleared, as std::fabs does).
+  using Bits4 = std::int64_t __attribute__((vector_size(32)));
+  Double4 m[6] = {X[1] * Y[2], X[2] * Y[1], X[2] * Y[0], X[0] * Y[2], X[0] * Y[1], X[1] * Y[0]};
+  for (Double4& v : m) v = (Double4)((Bits4)v & std::numeric_limits<std::int64_t>::max());
+  const Double4 perm = std::fabs(d.x) * (m[0] + m[1]) + std::fabs(d.y) * (m[2] + m[3]) + std::fabs(d.z) * (m[4] + m[5]);
+  return {value, 8 * u * perm + kTiny};
+}
+
 // The exact sign of P(a, b) and, when it is 0, of the coefficients Simulation of Simplicity
 // needs, by floating-point expansions: exact as long as no product underflows or overflows, which
 // holds when every non-zero coordinate difference lies in [2^-300, 2^300]; otherwise GMP.
@@ -305,8 +331,8 @@ void complete_point(const Ray& ray, const TriangleMesh& mesh, Hit& hit, const Tr
   // expression (with the rounded λ) is on the face's plane, so p is off the plane only by the
   // rounding of the expression itself: what spawn() needs. The λ errors move p within the
   // plane; point_error bounds that too.
-  const Estimate P_ab = det3(a - o, b - o, d), P_ca = det3(c - o, a - o, d);
-  const Estimate P_bc = det3(b - o, c - o, d);
+  const EdgeEstimates P = edge_estimates(a, b, c, o, d);
+  const Estimate P_ab{P.value[0], P.bound[0]}, P_bc{P.value[1], P.bound[1]}, P_ca{P.value[2], P.bound[2]};
   const double D = P_ab.value + P_bc.value + P_ca.value;
   const double e_D = P_ab.bound + P_bc.bound + P_ca.bound + 3 * u * std::fabs(D);
   const double lb = P_ca.value / D, lc = P_ab.value / D;
