@@ -33,6 +33,7 @@
 #include <memory>
 #include <new>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -121,21 +122,32 @@ F4 step_down(F4 f) {
 [[gnu::always_inline]] inline F4 round_down(const D4& x) { return step_down(__builtin_convertvector(x, F4)); }
 [[gnu::always_inline]] inline F4 round_up(const D4& x) { return -step_down(__builtin_convertvector(-x, F4)); }
 
-// Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is wrong.
-void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
+// Throws InvalidInput naming fn (and the ray's index in a batch, when index >= 0) and what is
+// wrong with a ray that check_ray found bad: out of line, so that the check inlines.
+[[gnu::noinline, gnu::cold]] void throw_bad_ray(const Ray& ray, const char* fn, std::ptrdiff_t index) {
   const auto finite = [](const Vec3d& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
   };
-  const bool origin_ok = finite(ray.origin), direction_ok = finite(ray.direction);
-  const bool nonzero = !(ray.direction == Vec3d{0, 0, 0}), interval_ok = ray.t_min <= ray.t_max;
-  if (origin_ok && direction_ok && nonzero && interval_ok) [[likely]] return;
   std::ostringstream msg;
-  if (!origin_ok) msg << "origin " << ray.origin << " is not finite";
-  else if (!direction_ok) msg << "direction " << ray.direction << " is not finite";
-  else if (!nonzero) msg << "direction is the zero vector";
+  if (!finite(ray.origin)) msg << "origin " << ray.origin << " is not finite";
+  else if (!finite(ray.direction)) msg << "direction " << ray.direction << " is not finite";
+  else if (ray.direction == Vec3d{0, 0, 0}) msg << "direction is the zero vector";
   else msg << "t_min " << ray.t_min << " > t_max " << ray.t_max;
   const std::string which = index >= 0 ? "ray " + std::to_string(index) + ": " : "ray ";
   throw InvalidInput(std::string("Bvh::") + fn + ": " + which + msg.str());
+}
+
+// A ray is bad unless its origin and direction are finite, the direction is not zero and
+// t_min <= t_max (throw_bad_ray says which). Branch-free: x - x is 0 for a finite x and NaN for
+// ±inf or NaN, so one sum is 0 exactly when all six coordinates are finite, and a sum of
+// magnitudes is 0 only when each is (66 -> 20 instructions a ray in first_hits, against
+// std::isfinite's compare-and-branch pairs in a function that also built the message).
+[[gnu::always_inline]] inline void check_ray(const Ray& ray, const char* fn, std::ptrdiff_t index = -1) {
+  const Vec3d &o = ray.origin, &d = ray.direction;
+  const double finite_sum = ((o.x - o.x) + (o.y - o.y)) + ((o.z - o.z) + (d.x - d.x)) + ((d.y - d.y) + (d.z - d.z));
+  const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+  if ((finite_sum == 0) & (d1 > 0) & (ray.t_min <= ray.t_max)) [[likely]] return;
+  throw_bad_ray(ray, fn, index);
 }
 
 // A face being sorted into the tree: its box, the face's index in the box's fourth lane (32
@@ -182,6 +194,14 @@ struct Builder {
     Bounds bounds;
     std::uint32_t count() const { return end - begin; }
   };
+
+  // A leaf's reference while building: its first face's place in leaf order in 16-byte units
+  // (the constructor adds the face copies' offset once the nodes are counted) and its count.
+  static std::uint32_t leaf_ref(const Range& r) {
+    if (r.count() < 1 || r.count() > static_cast<std::uint32_t>(kMaxLeafSize))  // split() never makes one
+      throw std::logic_error("Bvh: internal error: a leaf of " + std::to_string(r.count()) + " faces");
+    return r.begin << 4 | r.count();  // begin < 2^28 (kMaxFaces)
+  }
 
   void compute_bounds(Range& r) const {
     if (r.known) return;
@@ -340,7 +360,7 @@ struct Builder {
     // the large ones in parallel.
     NodeT& node = nodes[index];
     for (std::size_t i = 0; i < 4; ++i) {
-      node.first[i] = 0, node.count[i] = 0;
+      node.ref[i] = 0;
       for (std::size_t k = 0; k < 3; ++k) {
         node.box[0][k][i] = std::numeric_limits<float>::infinity();
         node.box[1][k][i] = -std::numeric_limits<float>::infinity();
@@ -351,10 +371,10 @@ struct Builder {
       Range left, right;
       if (!c.leaf && split(c, left, right)) {
         const std::uint32_t at = next_node.fetch_add(1);
-        node.first[i] = at;
+        node.ref[i] = at << 7;  // wraps only past 2^25 nodes, which the constructor refuses
         build_node(at, left, right);
       } else {
-        node.first[i] = c.begin, node.count[i] = c.count();
+        node.ref[i] = leaf_ref(c);
       }
       for (std::size_t k = 0; k < 3; ++k)
         node.box[0][k][i] = c.bounds.faces.lo[k], node.box[1][k][i] = c.bounds.faces.hi[k];
@@ -439,13 +459,13 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   } else {  // the whole mesh in one leaf: a root with one slot
     Node& node = node_storage[0];
     for (std::size_t i = 0; i < 4; ++i) {
-      node.first[i] = 0, node.count[i] = 0;
+      node.ref[i] = 0;
       for (std::size_t k = 0; k < 3; ++k) {
         node.box[0][k][i] = i == 0 ? root.bounds.faces.lo[k] : std::numeric_limits<float>::infinity();
         node.box[1][k][i] = i == 0 ? root.bounds.faces.hi[k] : -std::numeric_limits<float>::infinity();
       }
     }
-    node.count[0] = static_cast<std::uint32_t>(nf);
+    node.ref[0] = Builder<Node>::leaf_ref(root);
   }
   if (builder.next_node.load() * sizeof(Node) + nf * sizeof(LeafFace) > kMaxStorageBytes)
     throw InvalidInput("Bvh: " + std::to_string(nf) + " faces need " + std::to_string(builder.next_node.load()) +
@@ -456,10 +476,10 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   reserve_huge(storage_, node_count_ + copy_blocks);
   storage_.assign(node_storage.get(), node_storage.get() + node_count_);
   storage_.resize(node_count_ + copy_blocks);
-  const auto leaf_base = static_cast<std::uint32_t>(node_count_ * kCopiesPerNode);
+  const auto copies_offset = static_cast<std::uint32_t>(node_count_ * sizeof(Node));
   for (std::size_t i = 0; i < node_count_; ++i)
-    for (std::size_t s = 0; s < 4; ++s)
-      if (storage_[i].count[s] > 0) storage_[i].first[s] += leaf_base;
+    for (std::uint32_t& ref : storage_[i].ref)
+      if ((ref & 15) != 0) ref += copies_offset;  // a leaf's
   LeafFace* copies = reinterpret_cast<LeafFace*>(storage_.data() + node_count_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
@@ -490,25 +510,30 @@ std::string Bvh::check_bounds() const {
         }
         return true;
       };
-      if (n.count[s] > static_cast<std::uint32_t>(kMaxLeafSize))
-        return where + " is a leaf of " + std::to_string(n.count[s]) + " faces, more than " +
-               std::to_string(kMaxLeafSize);
-      if (n.count[s] > 0) {
-        const std::size_t leaf_base = node_count_ * kCopiesPerNode;  // first counts from storage_'s start
-        for (std::uint32_t j = n.first[s]; j < n.first[s] + n.count[s]; ++j) {
-          const LeafFace& lf = copies[j - leaf_base];
+      const std::uint32_t ref = n.ref[s], count = ref & 15;
+      if (count > 0) {
+        // The leaf's copies, counted from the first past the nodes.
+        const std::size_t first = (ref >> 4) - node_count_ * kCopiesPerNode;
+        if ((ref >> 4) < node_count_ * kCopiesPerNode || first + count > mesh_.faces.size())
+          return where + " refers to face copies " + std::to_string(ref >> 4) + " + " + std::to_string(count) +
+                 ", beyond the copies";
+        for (std::size_t j = first; j < first + count; ++j) {
+          const LeafFace& lf = copies[j];
           if (lf.face >= mesh_.faces.size() || lf.v != mesh_.faces[lf.face])
             return where + " holds a copy of face " + std::to_string(lf.face) + " that is not the mesh's";
           for (std::uint32_t v : lf.v)
             if (!inside(mesh_.vertices[v])) return where + " does not contain vertex " + std::to_string(v);
         }
       } else {
-        const Node& c = storage_[n.first[s]];
+        const std::size_t child = ref >> 7;
+        if ((ref & 127) != 0 || child == 0 || child >= node_count_)
+          return where + " refers to " + std::to_string(ref) + ", which is no node's offset";
+        const Node& c = storage_[child];
         for (std::size_t cs = 0; cs < 4; ++cs) {
           if (c.box[0][0][cs] > c.box[1][0][cs]) continue;
           for (std::size_t k = 0; k < 3; ++k)
             if (c.box[0][k][cs] < n.box[0][k][s] || c.box[1][k][cs] > n.box[1][k][s])
-              return where + " does not contain its child " + std::to_string(n.first[s]);
+              return where + " does not contain its child " + std::to_string(child);
         }
       }
     }
@@ -583,14 +608,17 @@ SlabRay slab_ray(const Ray& ray, const Vec3d& anchor, double vertex_radius) {
 // component gives ±inf (the slab constrains nothing, or excludes everything) or NaN when the
 // bracket's end lies on the slab's plane; max and min are taken so that a NaN leaves the interval
 // unchanged (SSE2's maxpd/minpd return the second operand when either is NaN), which can only
-// keep a box, never drop one: the traversal stays conservative.
+// keep a box, never drop one: the traversal stays conservative. The interval starts from
+// (t_min, t_bound] rather than (-inf, inf): the same result to the bit, since widening moves
+// an end outward only (x (1 - 2γ3) <= x <= x (1 + 2γ3) by the sign), so an entry that t_min
+// raised, widened, is raised to t_min again by the clamp after; and one register less to load.
 template <class NodeT>
 [[gnu::always_inline]] inline unsigned box_hits(const NodeT& n, const SlabRay& r, double t_bound,
                                                 double (&t_enter)[4]) {
   constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
 #if defined(__SSE2__)
-  const __m128d minus_inf = _mm_set1_pd(-std::numeric_limits<double>::infinity());
-  __m128d t0[2] = {minus_inf, minus_inf}, t1[2] = {-minus_inf, -minus_inf};
+  const __m128d tmin = _mm_set1_pd(r.t_min), tmax = _mm_set1_pd(t_bound);
+  __m128d t0[2] = {tmin, tmin}, t1[2] = {tmax, tmax};
   for (std::size_t i = 0; i < 3; ++i) {
     const __m128d on = _mm_set1_pd(r.o_near[i]), of = _mm_set1_pd(r.o_far[i]);
     const __m128d inv = _mm_set1_pd(r.inv[i]);
@@ -603,7 +631,6 @@ template <class NodeT>
     }
   }
   const __m128d shrink = _mm_set1_pd(kShrink), grow = _mm_set1_pd(kGrow);
-  const __m128d tmin = _mm_set1_pd(r.t_min), tmax = _mm_set1_pd(t_bound);
   unsigned mask = 0;
   for (std::size_t h = 0; h < 2; ++h) {
     // Widened by the sign without selecting by it: the smaller of t0 (1 − 2γ3) and t0 (1 + 2γ3)
@@ -620,7 +647,7 @@ template <class NodeT>
 #else
   unsigned mask = 0;
   for (std::size_t s = 0; s < 4; ++s) {
-    double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
+    double t0 = r.t_min, t1 = t_bound;
     for (std::size_t i = 0; i < 3; ++i) {
       const double a = (static_cast<double>(box_row(n, r.near_row[i])[s]) - r.o_near[i]) * r.inv[i];
       const double b = (static_cast<double>(box_row(n, r.far_row[i])[s]) - r.o_far[i]) * r.inv[i];

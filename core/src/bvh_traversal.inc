@@ -20,8 +20,8 @@ template <class NodeT>
 [[gnu::always_inline]] inline __m128i box_hits_avx2(const NodeT& n, const SlabRay& r, double t_bound,
                                                     __m256d& t_enter) {
   constexpr double kShrink = 1 - 2 * gamma3, kGrow = 1 + 2 * gamma3;
-  __m256d t0 = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
-  __m256d t1 = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  const __m256d t_min = _mm256_broadcast_sd(&r.t_min), t_max = _mm256_set1_pd(t_bound);
+  __m256d t0 = t_min, t1 = t_max;  // box_hits: the same as starting from ∓inf
   for (std::size_t i = 0; i < 3; ++i) {
     const __m256d on = _mm256_broadcast_sd(&r.o_near[i]), of = _mm256_broadcast_sd(&r.o_far[i]);
     const __m256d inv = _mm256_broadcast_sd(&r.inv[i]);
@@ -33,8 +33,8 @@ template <class NodeT>
   const __m256d shrink = _mm256_set1_pd(kShrink), grow = _mm256_set1_pd(kGrow);
   __m256d e = _mm256_min_pd(_mm256_mul_pd(t0, shrink), _mm256_mul_pd(t0, grow));
   __m256d x = _mm256_max_pd(_mm256_mul_pd(t1, grow), _mm256_mul_pd(t1, shrink));
-  e = _mm256_max_pd(e, _mm256_broadcast_sd(&r.t_min));
-  x = _mm256_min_pd(x, _mm256_set1_pd(t_bound));
+  e = _mm256_max_pd(e, t_min);
+  x = _mm256_min_pd(x, t_max);
   t_enter = e;
   // The comparison's four 64-bit masks as four 32-bit ones (each mask's low half).
   const __m256i met = _mm256_castpd_si256(_mm256_cmp_pd(e, x, _CMP_LE_OQ));
@@ -54,15 +54,10 @@ template <class NodeT>
 #if SNELL_BVH_AVX2
   __m256d t_enter;
   const __m128i hits = box_hits_avx2(n, r, t_bound, t_enter);  // all ones where the box is met
-  // The references (Entry): a leaf's (count > 0) first << 4 | count, a node's first << 7; an
-  // empty slot (first = count = 0: node 0, the root, is nobody's child) has 0, and is not met
-  // whatever its box (one at ±1e308 from the anchor could see NaN there).
-  const __m128i first = _mm_load_si128(reinterpret_cast<const __m128i*>(n.first));
-  const __m128i count = _mm_load_si128(reinterpret_cast<const __m128i*>(n.count));
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i ref = _mm_blendv_epi8(_mm_slli_epi32(first, 7), _mm_or_si128(_mm_slli_epi32(first, 4), count),
-                                      _mm_cmpgt_epi32(count, zero));
-  const __m128i met = _mm_andnot_si128(_mm_cmpeq_epi32(ref, zero), hits);
+  // The references (Entry), as the node holds them; an empty slot's, 0, is not met whatever its
+  // box (one at ±1e308 from the anchor could see NaN there).
+  const __m128i ref = _mm_load_si128(reinterpret_cast<const __m128i*>(n.ref));
+  const __m128i met = _mm_andnot_si128(_mm_cmpeq_epi32(ref, _mm_setzero_si128()), hits);
   // The keys: distance_key of each distance rounded to float, as the scalar one computes it.
   const __m128i b = _mm_castps_si128(_mm_add_ps(_mm256_cvtpd_ps(t_enter), _mm_setzero_ps()));
   const __m128i slot = _mm_setr_epi32(0, 1, 2, 3);
@@ -87,11 +82,10 @@ template <class NodeT>
 #else
   alignas(16) double t[4];
   const unsigned hits = box_hits(n, r, t_bound, t);
-  std::uint32_t ref[4];
+  const std::uint32_t(&ref)[4] = n.ref;
   std::int32_t key[4];
   std::size_t met_count = 0;
   for (std::size_t s = 0; s < 4; ++s) {
-    ref[s] = n.count[s] > 0 ? n.first[s] << 4 | n.count[s] : n.first[s] << 7;
     const bool met = ((hits >> s) & 1) != 0 && ref[s] != 0;
     const std::int32_t k = (distance_key(static_cast<float>(t[s])) & ~3) | static_cast<std::int32_t>(s);
     key[s] = met ? k : std::numeric_limits<std::int32_t>::min() | static_cast<std::int32_t>(s);
@@ -252,7 +246,8 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
     l.top = 0;
     l.stack[l.top++] = {0, root_key(ray.t_min)};  // the root
   };
-  for (Lane& l : lanes) l.ray = nullptr;  // a lane with no ray (fewer rays than lanes) is idle
+  // A lane with no ray (fewer rays than lanes, or none left) is idle: no leaf, an empty stack.
+  for (Lane& l : lanes) l.ray = nullptr, l.leaf_count = 0, l.top = 0;
   for (std::size_t i = 0; i < n_lanes; ++i) start(lanes[i]);
   std::size_t live = n_lanes;
   // The lanes in turn, round and round: one loop whose condition holds until the last ray is
@@ -263,7 +258,6 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
   while (live > 0) {
     i = (i + 1) & (kLanes - 1);  // lanes past n_lanes are idle
     Lane& l = lanes[i];
-    if (!l.ray) continue;
     if (l.leaf_count > 0) {  // the leaf's vertices were fetched a round ago: test its faces
       const Ray& ray = *l.ray;
       visit_leaf(ray, l.slabs.screening_bound, l.leaf, l.leaf_count, mesh.vertices.data(),
@@ -295,7 +289,9 @@ void first_hits(const NodeT* storage, const TriangleMesh& mesh, const Vec3d& anc
       stepped = true;
     }
     if (stepped) continue;
-    // The stack is empty: the ray is done.
+    // The stack is empty: the ray is done, or the lane idle (tested only here, not at each step:
+    // 38 instructions a ray on icosphere 5).
+    if (!l.ray) continue;
     if (l.best) detail::complete_point(*l.ray, mesh, *l.best, l.best_face->v);
     *l.out = l.best;
     if (next < rays.size()) {

@@ -86,12 +86,14 @@ class Bvh {
   // that SIMD tests them together. Coordinates are floats relative to anchor_, rounded outward:
   // anchor_ + box contains the child's faces exactly. An empty slot has lo = +inf, hi = -inf,
   // which every ray misses.
+  // The children are named by the traversal's references (bvh.cpp's Entry), stored ready to
+  // push: a child node's byte offset in storage_ (its index · 128), or a leaf's first face
+  // copy's byte offset (a multiple of 16) with the leaf's face count, 1 to 15, in its low four
+  // bits; an empty slot's is 0 (node 0, the root, is nobody's child). 16 bytes of the 128 are
+  // spare.
   struct alignas(64) Node {
     float box[2][3][4];       ///< [lo, hi][axis][child], minus anchor_
-    std::uint32_t first[4];   ///< leaf: its first face copy's index in 16-byte units from storage_'s
-                              ///< start (node_count_ · 8 + its place in leaf order); interior: the
-                              ///< child node's index
-    std::uint32_t count[4];   ///< leaf: number of faces (> 0); interior or empty slot: 0
+    std::uint32_t ref[4];     ///< the children's references, above
   };
   static_assert(sizeof(Node) == 128);
 
