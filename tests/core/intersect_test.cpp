@@ -512,6 +512,20 @@ TEST(Bvh, BadInputThrowsNamingWhatAndWhere) {
   EXPECT_NE(message([&] { bvh.first_hit({{0, 0, 0}, {0, 0, 0}}); }).find("zero vector"), std::string::npos);
   EXPECT_NE(message([&] { bvh.any_hit({{0, 0, 0}, {std::nan(""), 0, 1}}); }).find("not finite"), std::string::npos);
   EXPECT_NE(message([&] { bvh.all_crossings({{0, 0, 0}, {0, 0, 1}, 2, 1}); }).find("t_min"), std::string::npos);
+  // The check is branch-free (a sum of x - x over the six coordinates): each coordinate in turn,
+  // infinite or NaN, is caught and named; the extremes of valid rays are not refused.
+  for (int k = 0; k < 6; ++k)
+    for (const double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()}) {
+      Ray ray{{0.5, 0.25, -2}, {0, 0.125, 1}};
+      (k < 3 ? ray.origin : ray.direction)[k % 3] = bad;
+      EXPECT_NE(message([&] { bvh.first_hit(ray); }).find(k < 3 ? "origin" : "direction"), std::string::npos) << k << " " << bad;
+    }
+  EXPECT_NE(message([&] { bvh.first_hit({{0, 0, -2}, {0, 0, 1}, std::nan(""), 1}); }).find("t_min"), std::string::npos);
+  constexpr double kMax = std::numeric_limits<double>::max(), kTiny = std::numeric_limits<double>::denorm_min();
+  EXPECT_EQ(message([&] { bvh.first_hit({{kMax, -kMax, kMax}, {-kMax, kMax, -kMax}}); }), "no exception");
+  EXPECT_EQ(message([&] { bvh.first_hit({{0, 0, -2}, {0, kTiny, 0}, -std::numeric_limits<double>::infinity()}); }),
+            "no exception");
   EXPECT_FALSE(Bvh(TriangleMesh{}).first_hit({{0, 0, 0}, {0, 0, 1}}));  // empty mesh: no hits
   EXPECT_EQ(Bvh(TriangleMesh{}).check_bounds(), "");
   // A leaf holds 1 to 15 faces (the traversal's references keep the count in four bits).
