@@ -7,7 +7,8 @@
 // (default 10^6) of intersect_bench's incoherent set (a), moved by the same offset, with first_hit
 // on one thread REPEAT times (default 3), and prints the best of five build times, bytes per triangle, Mrays/s of
 // each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
-// one first_hits call, single with one first_hit call per ray. DISTINCT (default: all) traces
+// first_hits calls of 512 rays (as intersect_bench's batch pass), single with one first_hit call
+// per ray. DISTINCT (default: all) traces
 // only the first DISTINCT rays, cycled to make RAYS: with 1, every branch is predicted and every
 // load hits the cache, which measures how far the instructions alone bound the traversal.
 #include "ray_sets.hpp"
@@ -22,6 +23,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,11 @@ int main(int argc, char** argv) {
   for (auto& r : rays) r.o = r.o + snell::Vec3d{s, s, s};
   if (distinct > 0)
     for (std::size_t i = distinct; i < rays.size(); ++i) rays[i] = rays[i % distinct];
+  std::vector<snell::Ray> queries;  // made before the passes: only the tracing is timed
+  queries.reserve(rays.size());
+  for (const auto& r : rays) queries.push_back({r.o, r.d});
+  constexpr std::size_t kChunk = 512;
+  std::vector<std::optional<snell::Hit>> out(kChunk);
   for (int pass = 0; pass < repeat; ++pass) {
     snell::exactness_counters() = {};
     std::size_t hits = 0;
@@ -61,12 +68,14 @@ int main(int argc, char** argv) {
     const double c1 = cpu_now();
     const auto t1 = Clock::now();
     if (batch) {
-      std::vector<snell::Ray> queries;
-      queries.reserve(rays.size());
-      for (const auto& r : rays) queries.push_back({r.o, r.d});
-      std::vector<std::optional<snell::Hit>> out(rays.size());
-      bvh.first_hits(queries, out);
-      for (const auto& h : out) hits += h.has_value();
+      // As intersect_bench's batch pass: kChunk rays a call, into an output that stays in cache
+      // (one call over all 10^6 rays wrote ~100 MB of hits, and its allocation and zeroing were
+      // timed too: that pass read up to 10 % slower than one first_hit call a ray).
+      for (std::size_t b = 0; b < queries.size(); b += kChunk) {
+        const std::size_t m = std::min(kChunk, queries.size() - b);
+        bvh.first_hits(std::span<const snell::Ray>(queries.data() + b, m), std::span<std::optional<snell::Hit>>(out.data(), m));
+        for (std::size_t j = 0; j < m; ++j) hits += out[j].has_value();
+      }
     } else {
       for (const auto& r : rays) hits += bvh.first_hit({r.o, r.d}).has_value();
     }
