@@ -9,8 +9,10 @@
 // each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
 // first_hits calls of 512 rays (as intersect_bench's batch pass), single with one first_hit call
 // per ray. DISTINCT (default: all) traces
-// only the first DISTINCT rays, cycled to make RAYS: with 1, every branch is predicted and every
-// load hits the cache, which measures how far the instructions alone bound the traversal.
+// only the first DISTINCT rays, cycled to make RAYS: with a few hundred, what they touch stays in
+// L2 while the branches see the set's mix, which measures what the cache misses cost (on
+// icosphere 5, 256 ran faster than 16 or 4,096); with 1 every branch is predicted too, but that
+// one ray is not the set's average (on icosphere 5 it takes 2,034 instructions, the set 2,594).
 #include "ray_sets.hpp"
 
 #include <snell/core/bvh.hpp>
