@@ -17,6 +17,17 @@ class Expansion {
  public:
   Expansion() = default;
   explicit Expansion(double x) { push(x); }
+  // Copies move the components in use only: the rest are never read, and are not even zeroed
+  // (the largest expansion the predicates use holds 192 doubles, most of them unused; zeroing
+  // and copying whole arrays was about a third of the exact path's instructions).
+  Expansion(const Expansion& o) : n_(o.n_) {
+    for (std::size_t i = 0; i < n_; ++i) c_[i] = o.c_[i];
+  }
+  Expansion& operator=(const Expansion& o) {
+    n_ = o.n_;
+    for (std::size_t i = 0; i < n_; ++i) c_[i] = o.c_[i];
+    return *this;
+  }
 
   /// a - b exactly (two terms at most).
   static Expansion difference(double a, double b) {
@@ -100,7 +111,7 @@ class Expansion {
   }
 
  private:
-  std::array<double, Capacity> c_{};
+  std::array<double, Capacity> c_;  // c_[0, n_) in use; the rest uninitialised
   std::size_t n_ = 0;
 };
 

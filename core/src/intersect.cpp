@@ -143,15 +143,16 @@ int orientation_sign(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d
 // is that of the first non-zero linear coefficient in the order of the ξ index, or, when a and b
 // both lie on the ray's line, of the first non-zero quadratic one, ordered by (max, min) of the
 // two ξ indices. The displacement depends on the vertex index only, so P(b, a) gets exactly the
-// opposite sign: that is what makes neighbouring faces agree.
-int sos_edge_sign(const int (&ca)[3], const int (&cb)[3], const Vec3d& d, std::uint32_t ia,
-                  std::uint32_t ib) {
+// opposite sign: that is what makes neighbouring faces agree. coefficient(0, k) is the sign of
+// (B × d)_k (a's), coefficient(1, k) that of (d × A)_k (b's), asked for in the order above and
+// only until one is non-zero (usually the first: the other five exact products are not made).
+template <class Coefficient>
+int sos_edge_sign(Coefficient&& coefficient, const Vec3d& d, std::uint32_t ia, std::uint32_t ib) {
   ++counters().symbolic_ties;
-  const int(&first)[3] = ia < ib ? ca : cb;
-  const int(&second)[3] = ia < ib ? cb : ca;
-  for (const int(*c)[3] : {&first, &second})
-    for (int k : *c)
-      if (k != 0) return k;
+  const int first = ia < ib ? 0 : 1;
+  for (const int vertex : {first, 1 - first})
+    for (int k = 0; k < 3; ++k)
+      if (const int c = coefficient(vertex, k); c != 0) return c;
   // Both a and b on the ray's line: the coefficients of ε² ξ_j ξ_m are ±d components.
   if (ia < ib) {
     if (d.z != 0) return -sign_of(d.z);
@@ -177,33 +178,29 @@ struct Edge {
 [[gnu::noinline]] Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a,
                                   std::uint32_t ia, const Vec3d& b, std::uint32_t ib) {
   ++counters().predicate_exact;
-  int p_sign = 0, ca[3], cb[3];  // sign of P; signs of (B × d)_k and (d × A)_k
   const E2 XA[3] = {E2::difference(a.x, o.x), E2::difference(a.y, o.y), E2::difference(a.z, o.z)};
   const E2 XB[3] = {E2::difference(b.x, o.x), E2::difference(b.y, o.y), E2::difference(b.z, o.z)};
   if (expansion_safe(XA) && expansion_safe(XB)) {
     const E2 D[3] = {E2(d.x), E2(d.y), E2(d.z)};
-    p_sign = det3_sign(XA, XB, D);
-    if (p_sign == 0) {
-      ca[0] = cross_with_direction(XB[1], d.z, XB[2], d.y).sign();
-      ca[1] = cross_with_direction(XB[2], d.x, XB[0], d.z).sign();
-      ca[2] = cross_with_direction(XB[0], d.y, XB[1], d.x).sign();
-      // d × A = -(A × d)
-      cb[0] = -cross_with_direction(XA[1], d.z, XA[2], d.y).sign();
-      cb[1] = -cross_with_direction(XA[2], d.x, XA[0], d.z).sign();
-      cb[2] = -cross_with_direction(XA[0], d.y, XA[1], d.x).sign();
-    }
-  } else {
-    const QVec qo = exact(o), QA = sub(exact(a), qo), QB = sub(exact(b), qo), D = exact(d);
-    p_sign = sgn(dot(cross(QA, QB), D));
-    if (p_sign == 0) {
-      const QVec qca = cross(QB, D), qcb = cross(D, QA);
-      ca[0] = sgn(qca.x), ca[1] = sgn(qca.y), ca[2] = sgn(qca.z);
-      cb[0] = sgn(qcb.x), cb[1] = sgn(qcb.y), cb[2] = sgn(qcb.z);
-    }
+    // A non-zero P the filter could not certify: its rounded value is within the filter's bound.
+    if (const int p_sign = det3_sign(XA, XB, D); p_sign != 0) return {p_sign, false, P.value, P.bound};
+    // (X × d)_k = X_i d_j - X_j d_i, (i, j) = (k + 1, k + 2) mod 3; d × A = -(A × d).
+    const auto coefficient = [&](int vertex, int k) {
+      const E2(&X)[3] = vertex == 0 ? XB : XA;
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const int c = cross_with_direction(X[i], d[j], X[j], d[i]).sign();
+      return vertex == 0 ? c : -c;
+    };
+    return {sos_edge_sign(coefficient, d, ia, ib), true, 0.0, 0.0};
   }
-  // A non-zero P the filter could not certify: its rounded value is within the filter's bound.
-  if (p_sign != 0) return {p_sign, false, P.value, P.bound};
-  return {sos_edge_sign(ca, cb, d, ia, ib), true, 0.0, 0.0};
+  const QVec qo = exact(o), QA = sub(exact(a), qo), QB = sub(exact(b), qo), D = exact(d);
+  if (const int p_sign = sgn(dot(cross(QA, QB), D)); p_sign != 0) return {p_sign, false, P.value, P.bound};
+  const QVec qca = cross(QB, D), qcb = cross(D, QA);
+  const auto coefficient = [&](int vertex, int k) {
+    const QVec& q = vertex == 0 ? qca : qcb;
+    return sgn(k == 0 ? q.x : (k == 1 ? q.y : q.z));
+  };
+  return {sos_edge_sign(coefficient, d, ia, ib), true, 0.0, 0.0};
 }
 [[gnu::always_inline]] inline Edge edge(const Vec3d& o, const Vec3d& d, double d1, const Vec3d& A,
                                         double A_max, const Vec3d& a, std::uint32_t ia, const Vec3d& B,
