@@ -95,7 +95,7 @@ using E2 = Expansion<2>;
 using E8 = Expansion<8>;
 using E16 = Expansion<16>;
 
-bool expansion_safe(const E2 (&v)[3]) {
+[[gnu::always_inline]] inline bool expansion_safe(const E2 (&v)[3]) {
   for (const E2& e : v)
     for (std::size_t i = 0; i < e.size(); ++i) {
       const double m = std::fabs(e[i]);
@@ -104,21 +104,21 @@ bool expansion_safe(const E2 (&v)[3]) {
   return true;
 }
 // x_i y_j - x_j y_i, exactly.
-E16 cross_component(const E2& xi, const E2& yj, const E2& xj, const E2& yi) {
+[[gnu::always_inline]] inline E16 cross_component(const E2& xi, const E2& yj, const E2& xj, const E2& yi) {
   E16 out;
   out.add(xi.times<2, 8>(yj));
   out.add(xj.times<2, 8>(yi).negated());
   return out;
 }
 // x_i d_j - x_j d_i for a vector of differences x and the direction d (degree 2).
-E8 cross_with_direction(const E2& xi, double dj, const E2& xj, double di) {
+[[gnu::always_inline]] inline E8 cross_with_direction(const E2& xi, double dj, const E2& xj, double di) {
   E8 out;
   out.add(xi.times<4>(dj));
   out.add(xj.times<4>(di).negated());
   return out;
 }
 // The exact sign of det[X, Y, Z] = Z · (X × Y) for vectors of (at most two-term) expansions.
-int det3_sign(const E2 (&X)[3], const E2 (&Y)[3], const E2 (&Z)[3]) {
+[[gnu::always_inline]] inline int det3_sign(const E2 (&X)[3], const E2 (&Y)[3], const E2 (&Z)[3]) {
   const E16 C[3] = {cross_component(X[1], Y[2], X[2], Y[1]), cross_component(X[2], Y[0], X[0], Y[2]),
                     cross_component(X[0], Y[1], X[1], Y[0])};
   Expansion<192> sum;
@@ -175,7 +175,7 @@ struct Edge {
 // looser than 8u Σ|terms| by at most a factor 2·3, which only makes the exact path run a little
 // more often), then what the filter could not decide (rare: out of line, so that the filter
 // inlines).
-[[gnu::noinline]] Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a,
+[[gnu::noinline, gnu::target_clones("arch=x86-64-v3", "default")]] Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a,
                                   std::uint32_t ia, const Vec3d& b, std::uint32_t ib) {
   ++counters().predicate_exact;
   const E2 XA[3] = {E2::difference(a.x, o.x), E2::difference(a.y, o.y), E2::difference(a.z, o.z)};

@@ -16,6 +16,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -201,6 +202,63 @@ TEST(Intersect, DistanceToASmallFaceFarAwayIsAccurate) {
     EXPECT_LE(worst, 8 * u) << "offset " << offset;
     std::cout << "offset " << offset << ": " << hits << " hits, largest relative t error " << worst / u << " u\n";
   }
+}
+
+// Rays aimed within a few ulps of a point on an edge, where the edge function is far below the
+// filter's bound and the exact path (floating-point expansions; GMP beyond their range) decides:
+// hit or miss must be what exact rational arithmetic says, on every placement. Cases with an
+// edge function exactly 0 (Simulation of Simplicity's, checked by the sweeps elsewhere) are
+// left out; the test asserts that the exact path ran on most of the rest.
+TEST(Intersect, RaysWithinUlpsOfAnEdgeAgreeWithExactRationalSigns) {
+  using Q3 = std::array<mpq_class, 3>;
+  const auto q = [](const Vec3d& v) { return Q3{v.x, v.y, v.z}; };
+  const auto sub = [](const Q3& x, const Q3& y) { return Q3{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+  const auto cross = [](const Q3& x, const Q3& y) {
+    return Q3{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+  };
+  const auto dot = [](const Q3& x, const Q3& y) { return mpq_class(x[0] * y[0] + x[1] * y[1] + x[2] * y[2]); };
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> unit(-1, 1), along(0.2, 0.8);
+  std::uniform_int_distribution<int> ulps(-3, 3);
+  // Near the origin the ray starts beside the face (unit scale, 10^-3, and 10^-150, whose
+  // differences are beyond the expansions' range: GMP); translated by 10^3 or 10^6 it starts at
+  // the coordinate origin, far from the face, where the filter's bound grows with the distance
+  // squared and a target a few ulps off the edge is within it (beside the face, an ulp of 10^6
+  // is far beyond it: the filter decides).
+  for (const auto& [offset, scale] : std::initializer_list<std::pair<double, double>>{
+           {0.0, 1.0}, {0.0, 1e-3}, {0.0, 1e-150}, {1e3, 1.0}, {1e3, 1e-3}, {1e6, 1.0}, {1e6, 1e-3}}) {
+      std::size_t decided = 0, exact_path = 0, hits = 0;
+      for (int trial = 0; trial < 1500; ++trial) {
+        const auto point = [&] { return Vec3d{unit(rng), unit(rng), unit(rng)} * scale + Vec3d{offset, offset, offset}; };
+        TriangleMesh mesh;
+        mesh.vertices = {point(), point(), point()};
+        mesh.faces = {{0, 1, 2}};
+        const Vec3d& a = mesh.vertices[0];
+        const Vec3d& b = mesh.vertices[1];
+        Vec3d target = a + (b - a) * along(rng);  // next to the edge ab, rounded
+        for (std::size_t k = 0; k < 3; ++k)
+          for (int step = ulps(rng); step != 0; step += step > 0 ? -1 : 1)
+            target[k] = std::nextafter(target[k], step > 0 ? 1e308 : -1e308);
+        const Vec3d origin = offset == 0 ? target + Vec3d{unit(rng), unit(rng), unit(rng) + 3} * scale
+                                         : Vec3d{unit(rng), unit(rng), unit(rng)};
+        const Ray ray{origin, target - origin};
+        const Q3 o = q(ray.origin), d = q(ray.direction);
+        const Q3 A = sub(q(mesh.vertices[0]), o), B = sub(q(mesh.vertices[1]), o), C = sub(q(mesh.vertices[2]), o);
+        const int s_ab = sgn(dot(d, cross(A, B))), s_bc = sgn(dot(d, cross(B, C))), s_ca = sgn(dot(d, cross(C, A)));
+        if (s_ab == 0 || s_bc == 0 || s_ca == 0) continue;  // a tie: Simulation of Simplicity's
+        const mpq_class den = dot(d, cross(sub(B, A), sub(C, A)));
+        const bool expected = s_ab == s_bc && s_bc == s_ca && sgn(dot(A, cross(B, C))) * sgn(den) > 0;  // t > 0
+        const std::uint64_t before = snell::exactness_counters().predicate_exact;
+        const bool got = snell::intersect(ray, mesh, 0).has_value();
+        exact_path += snell::exactness_counters().predicate_exact > before;
+        ++decided, hits += expected;
+        EXPECT_EQ(got, expected) << "offset " << offset << " scale " << scale << " trial " << trial;
+      }
+      EXPECT_GT(decided, 1000u) << offset << " " << scale;
+      EXPECT_GT(exact_path, decided / 2) << offset << " " << scale;  // the filter cannot decide most
+      EXPECT_GT(hits, decided / 10) << offset << " " << scale;      // both answers occur
+      EXPECT_LT(hits, decided * 9 / 10) << offset << " " << scale;
+    }
 }
 
 TEST(Spawn, SecondaryRaysNeverHitTheFaceTheyLeave) {
