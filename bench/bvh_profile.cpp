@@ -8,11 +8,11 @@
 // on one thread REPEAT times (default 3), and prints the best of five build times, bytes per triangle, Mrays/s of
 // each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
 // first_hits calls of 512 rays (as intersect_bench's batch pass), single with one first_hit call
-// per ray. DISTINCT (default: all) traces
-// only the first DISTINCT rays, cycled to make RAYS: with a few hundred, what they touch stays in
-// L2 while the branches see the set's mix, which measures what the cache misses cost (on
-// icosphere 5, 256 ran faster than 16 or 4,096); with 1 every branch is predicted too, but that
-// one ray is not the set's average (on icosphere 5 it takes 2,034 instructions, the set 2,594).
+// per ray. DISTINCT (default: all) traces only the first DISTINCT rays, cycled to make RAYS: with
+// a few hundred, what they touch stays in L2 while the branches see the set's mix, which measures
+// what the cache misses cost (on icosphere 5, 256 ran faster than 16 or 4,096); with 1 every
+// branch is predicted too, but that one ray is not the set's average (on icosphere 5 it takes
+// 2,034 instructions, the set 2,594).
 #include "ray_sets.hpp"
 
 #include <snell/core/bvh.hpp>
@@ -71,8 +71,9 @@ int main(int argc, char** argv) {
     const auto t1 = Clock::now();
     if (batch) {
       // As intersect_bench's batch pass: kChunk rays a call, into an output that stays in cache
-      // (one call over all 10^6 rays wrote ~100 MB of hits, and its allocation and zeroing were
-      // timed too: that pass read up to 10 % slower than one first_hit call a ray).
+      // (one call over all 10^6 rays wrote ~100 MB of hits, and their allocation and zeroing
+      // were timed too: 2.2 Mrays/s on icosphere 5 against 3.1 this way, below even one
+      // first_hit call a ray).
       for (std::size_t b = 0; b < queries.size(); b += kChunk) {
         const std::size_t m = std::min(kChunk, queries.size() - b);
         bvh.first_hits(std::span<const snell::Ray>(queries.data() + b, m), std::span<std::optional<snell::Hit>>(out.data(), m));

@@ -19,7 +19,7 @@ class Expansion {
   explicit Expansion(double x) { push(x); }
   // Copies move the components in use only: the rest are never read, and are not even zeroed
   // (the largest expansion the predicates use holds 192 doubles, most of them unused; zeroing
-  // and copying whole arrays was about a third of the exact path's instructions).
+  // and copying whole arrays was a sixth of the exact path's instructions on aimed rays).
   Expansion(const Expansion& o) : n_(o.n_) {
     for (std::size_t i = 0; i < n_; ++i) c_[i] = o.c_[i];
   }

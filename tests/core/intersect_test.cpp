@@ -227,38 +227,38 @@ TEST(Intersect, RaysWithinUlpsOfAnEdgeAgreeWithExactRationalSigns) {
   // is far beyond it: the filter decides).
   for (const auto& [offset, scale] : std::initializer_list<std::pair<double, double>>{
            {0.0, 1.0}, {0.0, 1e-3}, {0.0, 1e-150}, {1e3, 1.0}, {1e3, 1e-3}, {1e6, 1.0}, {1e6, 1e-3}}) {
-      std::size_t decided = 0, exact_path = 0, hits = 0;
-      for (int trial = 0; trial < 1500; ++trial) {
-        const auto point = [&] { return Vec3d{unit(rng), unit(rng), unit(rng)} * scale + Vec3d{offset, offset, offset}; };
-        TriangleMesh mesh;
-        mesh.vertices = {point(), point(), point()};
-        mesh.faces = {{0, 1, 2}};
-        const Vec3d& a = mesh.vertices[0];
-        const Vec3d& b = mesh.vertices[1];
-        Vec3d target = a + (b - a) * along(rng);  // next to the edge ab, rounded
-        for (std::size_t k = 0; k < 3; ++k)
-          for (int step = ulps(rng); step != 0; step += step > 0 ? -1 : 1)
-            target[k] = std::nextafter(target[k], step > 0 ? 1e308 : -1e308);
-        const Vec3d origin = offset == 0 ? target + Vec3d{unit(rng), unit(rng), unit(rng) + 3} * scale
-                                         : Vec3d{unit(rng), unit(rng), unit(rng)};
-        const Ray ray{origin, target - origin};
-        const Q3 o = q(ray.origin), d = q(ray.direction);
-        const Q3 A = sub(q(mesh.vertices[0]), o), B = sub(q(mesh.vertices[1]), o), C = sub(q(mesh.vertices[2]), o);
-        const int s_ab = sgn(dot(d, cross(A, B))), s_bc = sgn(dot(d, cross(B, C))), s_ca = sgn(dot(d, cross(C, A)));
-        if (s_ab == 0 || s_bc == 0 || s_ca == 0) continue;  // a tie: Simulation of Simplicity's
-        const mpq_class den = dot(d, cross(sub(B, A), sub(C, A)));
-        const bool expected = s_ab == s_bc && s_bc == s_ca && sgn(dot(A, cross(B, C))) * sgn(den) > 0;  // t > 0
-        const std::uint64_t before = snell::exactness_counters().predicate_exact;
-        const bool got = snell::intersect(ray, mesh, 0).has_value();
-        exact_path += snell::exactness_counters().predicate_exact > before;
-        ++decided, hits += expected;
-        EXPECT_EQ(got, expected) << "offset " << offset << " scale " << scale << " trial " << trial;
-      }
-      EXPECT_GT(decided, 1000u) << offset << " " << scale;
-      EXPECT_GT(exact_path, decided / 2) << offset << " " << scale;  // the filter cannot decide most
-      EXPECT_GT(hits, decided / 10) << offset << " " << scale;      // both answers occur
-      EXPECT_LT(hits, decided * 9 / 10) << offset << " " << scale;
+    std::size_t decided = 0, exact_path = 0, hits = 0;
+    for (int trial = 0; trial < 1500; ++trial) {
+      const auto point = [&] { return Vec3d{unit(rng), unit(rng), unit(rng)} * scale + Vec3d{offset, offset, offset}; };
+      TriangleMesh mesh;
+      mesh.vertices = {point(), point(), point()};
+      mesh.faces = {{0, 1, 2}};
+      const Vec3d& a = mesh.vertices[0];
+      const Vec3d& b = mesh.vertices[1];
+      Vec3d target = a + (b - a) * along(rng);  // next to the edge ab, rounded
+      for (std::size_t k = 0; k < 3; ++k)
+        for (int step = ulps(rng); step != 0; step += step > 0 ? -1 : 1)
+          target[k] = std::nextafter(target[k], (step > 0 ? 1 : -1) * std::numeric_limits<double>::infinity());
+      const Vec3d origin = offset == 0 ? target + Vec3d{unit(rng), unit(rng), unit(rng) + 3} * scale
+                                       : Vec3d{unit(rng), unit(rng), unit(rng)};
+      const Ray ray{origin, target - origin};
+      const Q3 o = q(ray.origin), d = q(ray.direction);
+      const Q3 A = sub(q(mesh.vertices[0]), o), B = sub(q(mesh.vertices[1]), o), C = sub(q(mesh.vertices[2]), o);
+      const int s_ab = sgn(dot(d, cross(A, B))), s_bc = sgn(dot(d, cross(B, C))), s_ca = sgn(dot(d, cross(C, A)));
+      if (s_ab == 0 || s_bc == 0 || s_ca == 0) continue;  // a tie: Simulation of Simplicity's
+      const mpq_class den = dot(d, cross(sub(B, A), sub(C, A)));
+      const bool expected = s_ab == s_bc && s_bc == s_ca && sgn(dot(A, cross(B, C))) * sgn(den) > 0;  // t > 0
+      const std::uint64_t before = snell::exactness_counters().predicate_exact;
+      const bool got = snell::intersect(ray, mesh, 0).has_value();
+      exact_path += snell::exactness_counters().predicate_exact > before;
+      ++decided, hits += expected;
+      EXPECT_EQ(got, expected) << "offset " << offset << " scale " << scale << " trial " << trial;
     }
+    EXPECT_GT(decided, 1000u) << offset << " " << scale;
+    EXPECT_GT(exact_path, decided / 2) << offset << " " << scale;  // the filter cannot decide most
+    EXPECT_GT(hits, decided / 10) << offset << " " << scale;      // both answers occur
+    EXPECT_LT(hits, decided * 9 / 10) << offset << " " << scale;
+  }
 }
 
 TEST(Spawn, SecondaryRaysNeverHitTheFaceTheyLeave) {
