@@ -174,9 +174,10 @@ struct Edge {
 // The sign of P(a, b): the filter of intersect_impl.hpp (edge_value, edge_bound: its bound is
 // looser than 8u Σ|terms| by at most a factor 2·3, which only makes the exact path run a little
 // more often), then what the filter could not decide (rare: out of line, so that the filter
-// inlines). Compiled also for x86-64-v3, with the expansion helpers inlined, so that their
-// two-products are fused multiply-adds rather than calls into libm's fma (exact either way).
-[[gnu::noinline, gnu::target_clones("arch=x86-64-v3", "default")]]
+// inlines; a function with target clones is never inlined, and Clang refuses noinline on one).
+// Compiled also for x86-64-v3, with the expansion helpers inlined, so that their two-products
+// are fused multiply-adds rather than calls into libm's fma (exact either way).
+[[gnu::target_clones("arch=x86-64-v3", "default")]]
 Edge edge_exact(const Vec3d& o, const Vec3d& d, const Estimate& P, const Vec3d& a, std::uint32_t ia,
                 const Vec3d& b, std::uint32_t ib) {
   ++counters().predicate_exact;
