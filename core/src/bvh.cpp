@@ -51,6 +51,9 @@ constexpr int kMaxMedianDepth = 29;
 // Faces a leaf may hold: the counts a traversal stack entry's reference holds in its low four
 // bits (Entry, below).
 constexpr int kMaxLeafSize = 15;
+// How many faces a reference's leaf has (0: a node), from those four bits: the build, check_bounds
+// and the traversal read them through this.
+[[gnu::always_inline]] inline std::uint32_t ref_count(std::uint32_t ref) { return ref & 15; }
 // The traversal's references are 32-bit byte offsets into the nodes and leaf face copies.
 constexpr std::size_t kMaxStorageBytes = (std::size_t{1} << 32) - 128, kMaxFaces = std::size_t{1} << 28;
 constexpr std::uint32_t kParallelBoundsThreshold = 1u << 16;
@@ -479,7 +482,7 @@ Bvh::Bvh(TriangleMesh mesh, const BvhOptions& options) : mesh_(std::move(mesh)) 
   const auto copies_offset = static_cast<std::uint32_t>(node_count_ * sizeof(Node));
   for (std::size_t i = 0; i < node_count_; ++i)
     for (std::uint32_t& ref : storage_[i].ref)
-      if ((ref & 15) != 0) ref += copies_offset;  // a leaf's
+      if (ref_count(ref) != 0) ref += copies_offset;  // a leaf's
   LeafFace* copies = reinterpret_cast<LeafFace*>(storage_.data() + node_count_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
@@ -510,7 +513,7 @@ std::string Bvh::check_bounds() const {
         }
         return true;
       };
-      const std::uint32_t ref = n.ref[s], count = ref & 15;
+      const std::uint32_t ref = n.ref[s], count = ref_count(ref);
       if (count > 0) {
         // The leaf's copies, counted from the first past the nodes.
         const std::size_t first = (ref >> 4) - node_count_ * kCopiesPerNode;
@@ -711,8 +714,7 @@ constexpr std::size_t kStackSize = 3 * (kMaxDepth + kMaxMedianDepth) + 8;
 }
 [[gnu::always_inline]] inline bool dropped(const Entry& e, std::int32_t bound_key) { return (e.key >> 2) > bound_key; }
 
-// How many faces a reference's leaf has (0: a node), and where it points.
-[[gnu::always_inline]] inline std::uint32_t ref_count(std::uint32_t ref) { return ref & 15; }
+// Where a reference points (ref_count, above, says whether at a leaf).
 [[gnu::always_inline]] inline const char* ref_address(std::uint32_t ref, const void* storage) {
   return static_cast<const char*>(storage) + (ref & ~15u);
 }
