@@ -236,24 +236,32 @@ AtlasSection intersection_section(const AtlasContext& ctx) {
     exact_on_feature[oi][1] = er.exact_on_feature;
     exact_on_feature[oi][2] = vr.exact_on_feature;
 
+    std::vector<std::unique_ptr<Engine>> engines;
     for (int m = 0; m < M; ++m) {
-      std::unique_ptr<Engine> e = specs[m].make();
-      e->build(mesh);
-      for (int k = 0; k < kClasses; ++k) {
-        Stats st = measure(*e, cases[k], mesh);
-        const std::vector<Case>& cs = cases[k];
-        std::size_t sink = 0;
-        st.rate = best_throughput(
-            [&] {
-              for (const Case& c : cs) sink += e->first_hit(c.ray.o, c.ray.d).has_value();
-            },
-            cs.size(), runs, min_seconds);
-        if (sink == 42) std::printf(" ");  // keep the timed calls
-        stats[m][oi][k] = st;
-      }
-      std::printf("  offset %s, %s: done\n", offset_name(s).c_str(), specs[m].name);
-      std::fflush(stdout);
+      engines.push_back(specs[m].make());
+      engines[m]->build(mesh);
+      for (int k = 0; k < kClasses; ++k) stats[m][oi][k] = measure(*engines[m], cases[k], mesh);
     }
+    // The methods take turns, one timing run of each class each, as in §1: a slow spell of this
+    // shared machine then lowers one run of every method rather than every run of one (timed
+    // one method after another, snell's random rays read 0.40x and 0.56x Embree robust in two
+    // runs minutes apart); each keeps its best run.
+    std::size_t sink = 0;
+    for (int r = 0; r < runs; ++r)
+      for (int m = 0; m < M; ++m)
+        for (int k = 0; k < kClasses; ++k) {
+          const Engine& e = *engines[m];
+          const std::vector<Case>& cs = cases[k];
+          const double rate = best_throughput(
+              [&] {
+                for (const Case& c : cs) sink += e.first_hit(c.ray.o, c.ray.d).has_value();
+              },
+              cs.size(), 1, min_seconds);
+          stats[m][oi][k].rate = std::max(stats[m][oi][k].rate, rate);
+        }
+    if (sink == 42) std::printf(" ");  // keep the timed calls
+    std::printf("  offset %s: %d methods done\n", offset_name(s).c_str(), M);
+    std::fflush(stdout);
   }
 
   const std::string load_end = load_average();
@@ -374,7 +382,8 @@ AtlasSection intersection_section(const AtlasContext& ctx) {
      << "through the vertex or edge aimed at — typically the far side, after a leak at the entry. "
      << "**t error**: max |t − t_exact| / t_exact over the first hits on a right face.\n"
      << "- **Throughput**: `first_hit` over the class's rays, one thread, best of " << runs
-     << " run(s) of ≥ " << format_g(1000 * min_seconds, 3) << " ms; *ratio* is over Embree "
+     << " run(s) of ≥ " << format_g(1000 * min_seconds, 3) << " ms, the methods and classes taking turns (a "
+     << "round times each once); *ratio* is over Embree "
      << "robust's on the same class and offset. Throughput is the engine's (BVH and test); the "
      << "textbook tests share one simple BVH, far less tuned than Embree's, so their ratios "
      << "understate the tests themselves. Load average (1, 5, 15 min) at the start of this "
