@@ -9,10 +9,13 @@
 // each pass, hits, and the exactness counters per ray. batch (the default) traces the rays with
 // first_hits calls of 512 rays (as intersect_bench's batch pass), single with one first_hit call
 // per ray. DISTINCT (default: all) traces only the first DISTINCT rays, cycled to make RAYS: with
-// a few hundred, what they touch stays in L2 while the branches see the set's mix, which measures
-// what the cache misses cost (on icosphere 5, 256 ran faster than 16 or 4,096); with 1 every
-// branch is predicted too, but that one ray is not the set's average (on icosphere 5 it takes
-// 2,034 instructions, the set 2,594).
+// a few hundred, what they touch stays in L2 (on icosphere 5, 256 ran faster than 16 or 4,096),
+// but the branch predictor learns so short a cycle's paths too (a branchy loop ran 2.2 times
+// faster with 256 cycled than on the whole set: docs/BENCHMARKS.md, "A correction these runs
+// make"), so the gain is cache misses and mispredictions together; a mesh that stays in L2 for
+// any rays (icosphere 3) measures the loop without cache misses. With 1 every branch is
+// predicted, but that one ray is not the set's average (on icosphere 5 it takes 2,034
+// instructions, the set 2,594).
 #include "ray_sets.hpp"
 
 #include <snell/core/bvh.hpp>
